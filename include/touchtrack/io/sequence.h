@@ -1,0 +1,110 @@
+// Recorded RGB-D sequences: a streaming reader (one frame in memory at a time) for BOP
+// scenes and TUM RGB-D folders, and a writer of BOP scenes, our native format.
+//
+// BOP scene folder: scene_camera.json (per im_id: cam_K, depth_scale in mm per unit),
+// scene_gt.json (per im_id: a list of {cam_R_m2c row-major, cam_t_m2c mm, obj_id}),
+// depth/NNNNNN.png (uint16), rgb/NNNNNN.png or .jpg (registered colour), and our
+// frames.json (per im_id: timestamp_s). A BOP dataset root with one scene under test/,
+// val/ or train/ is accepted too.
+// TUM folder: rgb.txt, depth.txt (timestamp path per line; depth scale 5000 per metre),
+// optional groundtruth.txt (timestamp tx ty tz qx qy qz qw: world_T_camera, metres).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "touchtrack/core/camera_intrinsics.h"
+#include "touchtrack/core/pose.h"
+#include "touchtrack/core/rgbd_frame.h"
+
+namespace touchtrack {
+
+enum class SequenceFormat { kBop, kTum };
+[[nodiscard]] std::string_view SequenceFormatName(SequenceFormat format);  // "BOP", "TUM"
+
+// One object instance's true pose in a frame.
+struct GroundTruthPose {
+  int obj_id = 0;
+  Pose camera_T_model = Pose::Identity();  // metres
+};
+
+struct SequenceInfo {
+  std::filesystem::path path;               // the scene folder actually read
+  SequenceFormat format = SequenceFormat::kBop;
+  std::size_t n_frames = 0;
+  std::vector<std::int64_t> frame_ids;      // BOP im_ids in order, or TUM positions 0..n-1
+  CameraIntrinsics intrinsics;              // of the first frame (BOP may vary them per frame)
+  int depth_width_px = 0;                   // read from the first depth image's header
+  int depth_height_px = 0;
+  float depth_unit_m = 0.001F;              // of the first frame
+  bool has_color = false;                   // registered colour present
+  bool has_object_ground_truth = false;     // BOP scene_gt.json
+  bool has_camera_ground_truth = false;     // TUM groundtruth.txt
+  std::vector<int> obj_ids;                 // objects named in the ground truth
+  bool has_timestamps = false;              // frames.json or TUM; otherwise frame position / nominal_rate_hz
+  double nominal_rate_hz = 30.0;
+};
+
+class SequenceReader {
+ public:
+  virtual ~SequenceReader() = default;
+  [[nodiscard]] virtual const SequenceInfo& info() const = 0;
+  [[nodiscard]] std::size_t size() const { return info().n_frames; }
+
+  // Decodes the frame at `position` (0 ≤ position < size()). Throws Error naming the image
+  // file for an unreadable, 8-bit or wrongly sized depth image.
+  [[nodiscard]] virtual RgbdFrame ReadFrame(std::size_t position) = 0;
+  // Object ground truth of that frame (empty when there is none).
+  [[nodiscard]] virtual std::vector<GroundTruthPose> ObjectGroundTruth(std::size_t position) const = 0;
+  // world_T_camera at that frame's time (TUM, interpolated), or nullopt.
+  [[nodiscard]] virtual std::optional<Pose> CameraGroundTruth(std::size_t position) const = 0;
+
+  // Streaming: the next frame, or nullopt at the end.
+  [[nodiscard]] std::optional<RgbdFrame> Next() {
+    if (next_position_ >= size()) return std::nullopt;
+    return ReadFrame(next_position_++);
+  }
+
+ private:
+  std::size_t next_position_ = 0;
+};
+
+// Detects the format from the folder's contents and opens it; everything listed is
+// checked to exist (a listed frame without its depth image is an error naming the file).
+// Throws Error naming the folder and what was expected when it is neither format.
+[[nodiscard]] std::unique_ptr<SequenceReader> OpenSequence(const std::filesystem::path& folder);
+
+struct BopWriterOptions {
+  float depth_unit_m = 0.001F;  // stored as depth_scale = depth_unit_m × 1000 (mm per unit)
+  bool write_color = true;      // rgb/NNNNNN.png when the frame has colour
+};
+
+// Writes a BOP scene folder frame by frame. Images are written as they come; the JSON
+// files are rewritten atomically (temporary file + rename) by Finish(), so a reader never
+// sees a half-written file. Frames must share one depth unit (their depth is rescaled to
+// the writer's otherwise).
+class BopSceneWriter {
+ public:
+  BopSceneWriter(std::filesystem::path folder, BopWriterOptions options = {});
+  ~BopSceneWriter();  // calls Finish() if it was not called; never throws
+  BopSceneWriter(const BopSceneWriter&) = delete;
+  BopSceneWriter& operator=(const BopSceneWriter&) = delete;
+
+  // Writes depth (and colour) of `frame` under its frame_index as im_id.
+  void Write(const RgbdFrame& frame, const std::vector<GroundTruthPose>& ground_truth = {});
+  // Writes scene_camera.json, frames.json and, if any frame had ground truth, scene_gt.json.
+  void Finish();
+  [[nodiscard]] std::size_t n_written() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace touchtrack

@@ -1,0 +1,4 @@
+# Modules, lowest first: each depends only on those above it.
+add_subdirectory(core)
+add_subdirectory(scene)
+add_subdirectory(io)

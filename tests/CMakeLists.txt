@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Paths come from CMake, not the working directory (CONVENTIONS.md §14).
+set(TOUCHTRACK_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# touchtrack_add_test(<name> SOURCES... DEPS...): one GoogleTest program, its tests registered with CTest.
+function(touchtrack_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    TOUCHTRACK_TEST_DATA_DIR="${TOUCHTRACK_TEST_DATA_DIR}"
+    TOUCHTRACK_DATA_DIR="${TOUCHTRACK_DATA_DIR}"
+    TOUCHTRACK_SHARED_DATA_DIR="${TOUCHTRACK_SHARED_DATA_DIR}"
+    TOUCHTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  touchtrack_configure_target(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(scene)
+add_subdirectory(io)
+
