@@ -121,7 +121,7 @@ struct Setter {
     const std::string where = std::string(source) + ": " + std::string(stage) + "." + std::string(name);
     T parsed{};
     if (!ParseValue(value, parsed)) {
-      throw Error(where + ": '" + std::string(value) + "' is not a " + TypeName<T>() + " value");
+      throw Error(where + ": '" + std::string(value) + "' is not a valid " + TypeName<T>() + " value");
     }
     if constexpr (!std::is_same_v<T, bool>) {
       const auto as_double = static_cast<double>(parsed);

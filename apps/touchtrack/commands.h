@@ -1,0 +1,13 @@
+// The subcommands of the touchtrack binary; each registers itself on the CLI11 app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace touchtrack::app {
+
+// `touchtrack info FILE`: what a model or a sequence holds, and what is wrong with it.
+void AddInfoCommand(CLI::App& app);
+// `touchtrack params [stage]`: every parameter with its default, range and meaning.
+void AddParamsCommand(CLI::App& app);
+
+}  // namespace touchtrack::app

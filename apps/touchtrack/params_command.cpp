@@ -1,0 +1,61 @@
+// `touchtrack params [stage]`: every parameter of every stage with its default, range and
+// meaning, derived from the stages' own Params structs (core/params.h).
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "touchtrack/commands.h"
+#include "touchtrack/core/error.h"
+#include "touchtrack/core/params.h"
+#include "touchtrack/scene/normal_estimation.h"
+#include "touchtrack/scene/unproject.h"
+#include "touchtrack/sim/procedural_mug.h"
+
+namespace touchtrack::app {
+namespace {
+
+// Every stage's parameters, in pipeline order. A new stage adds its Params type here.
+std::vector<ParamInfo> AllParams() {
+  std::vector<ParamInfo> all;
+  const auto append = [&all](std::vector<ParamInfo> infos) {
+    all.insert(all.end(), infos.begin(), infos.end());
+  };
+  append(DescribeParams<UnprojectParams>());
+  append(DescribeParams<PcaNormalParams>());
+  append(DescribeParams<MugParams>());
+  return all;
+}
+
+}  // namespace
+
+void AddParamsCommand(CLI::App& app) {
+  auto stage = std::make_shared<std::string>();
+  CLI::App* params = app.add_subcommand("params", "Every parameter: stage.name, type, default, range and meaning");
+  params->add_option("stage", *stage, "only this stage (e.g. scene.unproject) or stages under a prefix (scene)");
+  params->callback([stage] {
+    std::vector<ParamInfo> shown;
+    std::vector<std::string> stages;
+    for (const ParamInfo& info : AllParams()) {
+      if (stages.empty() || stages.back() != info.stage) stages.push_back(info.stage);
+      const bool match = stage->empty() || info.stage == *stage || info.stage.starts_with(*stage + ".");
+      if (match) shown.push_back(info);
+    }
+    if (shown.empty()) {
+      std::string known;
+      for (const std::string& s : stages) known += (known.empty() ? "" : ", ") + s;
+      throw Error("params: '" + *stage + "' is not a stage; expected one of " + known);
+    }
+    std::string current;
+    for (const ParamInfo& info : shown) {
+      if (info.stage != current) {
+        std::cout << (current.empty() ? "" : "\n") << "[" << info.stage << "]\n";
+        current = info.stage;
+      }
+      std::cout << "  " << info.name << " (" << info.type << ", default " << info.default_value << ", range "
+                << info.range << ")\n      " << info.doc << "\n";
+    }
+  });
+}
+
+}  // namespace touchtrack::app

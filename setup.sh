@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# touchtrack set-up on Debian 12, as root (or with sudo). Idempotent, and quick when
+# nothing changed: it installs only missing packages and rebuilds only what changed.
+#
+#   ./setup.sh          install what is missing, build Release, run the main job on the built-in example
+#   ./setup.sh test     install what is missing, build, run the test suite
+#   ./setup.sh build    install what is missing and build, nothing else
+set -euo pipefail
+cd "$(dirname "$0")"
+
+mode=${1:-demo}
+case "$mode" in
+  demo|test|build) ;;
+  *) echo "setup.sh: '$mode' is not a mode; expected demo (default), test or build" >&2; exit 2 ;;
+esac
+
+# Debian packages touchtrack builds with (see docs/architecture.md, "Dependencies").
+packages=(
+  cmake ninja-build g++ pkg-config
+  libeigen3-dev libnanoflann-dev libopencv-dev libassimp-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup.sh: missing packages (${missing[*]}) and not root; run as root" >&2; exit 1; }
+    sudo_cmd=(sudo)
+  fi
+  echo "setup.sh: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+jobs=$(nproc)
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$jobs"
+
+case "$mode" in
+  demo)
+    ./build/release/apps/touchtrack/touchtrack info data/models/mug.ply
+    ;;
+  test)
+    ctest --preset release -j "$jobs"
+    ;;
+  build) ;;
+esac
