@@ -36,7 +36,9 @@ set(TOUCHTRACK_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data CACHE PATH
     "Folder of real test data (models/, real/); tests that need it skip where absent")
 
 add_subdirectory(src)
-add_subdirectory(apps)
+if(EXISTS ${PROJECT_SOURCE_DIR}/src/sim/CMakeLists.txt)  # TEMPORARY while sim lands
+  add_subdirectory(apps)
+endif()
 
 if(TOUCHTRACK_BUILD_TESTS)
   enable_testing()

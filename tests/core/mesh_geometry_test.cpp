@@ -19,7 +19,7 @@ TEST(MeshGeometryTest, DiameterOfLargeSetsMatchesBruteForce) {
   std::mt19937 rng(11);
   std::normal_distribution<float> gauss(0.0F, 1.0F);
   std::vector<Eigen::Vector3f> points;
-  for (int i = 0; i < 6000; ++i) {
+  for (int i = 0; i < 4500; ++i) {  // just past the exact-path limit of 4096
     // An anisotropic blob, so the diameter direction is not axis-aligned by construction.
     points.emplace_back(0.3F * gauss(rng), 0.1F * gauss(rng) + 0.05F * gauss(rng), 0.2F * gauss(rng));
   }
