@@ -22,4 +22,7 @@ endfunction()
 add_subdirectory(core)
 add_subdirectory(scene)
 add_subdirectory(io)
-
+add_subdirectory(integration)
+if(TARGET touchtrack)
+  add_subdirectory(apps)
+endif()

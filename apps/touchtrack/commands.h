@@ -10,4 +10,7 @@ void AddInfoCommand(CLI::App& app);
 // `touchtrack params [stage]`: every parameter with its default, range and meaning.
 void AddParamsCommand(CLI::App& app);
 
+// `touchtrack generate SHAPE -o FILE`: a procedural model as PLY.
+void AddGenerateCommand(CLI::App& app);
+
 }  // namespace touchtrack::app

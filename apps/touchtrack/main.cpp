@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   touchtrack::app::AddInfoCommand(app);
   touchtrack::app::AddParamsCommand(app);
+  touchtrack::app::AddGenerateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

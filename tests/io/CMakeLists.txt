@@ -1,2 +1,3 @@
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-touchtrack_add_test(io_tests SOURCES ${TEST_SOURCES} DEPS touchtrack::io touchtrack::scene touchtrack::core)
+touchtrack_add_test(io_tests SOURCES ${TEST_SOURCES} DEPS touchtrack::io touchtrack::scene touchtrack::core
+  nlohmann_json::nlohmann_json)

@@ -74,7 +74,9 @@ TEST(KdTreeTest, WithinRadiusMatchesBruteForce) {
       for (std::size_t i = 0; i < found.size(); ++i) {
         EXPECT_EQ(found[i].index, expected[i].index);
         EXPECT_FLOAT_EQ(found[i].distance_sq_m2, expected[i].distance_sq_m2);
-        if (i > 0) EXPECT_LE(found[i - 1].distance_sq_m2, found[i].distance_sq_m2);  // nearest first
+        if (i > 0) {
+          EXPECT_LE(found[i - 1].distance_sq_m2, found[i].distance_sq_m2);  // nearest first
+        }
       }
     }
   }

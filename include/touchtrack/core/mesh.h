@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross(), used with mesh vertices everywhere
 
 #include "touchtrack/core/image.h"
 

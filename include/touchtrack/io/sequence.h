@@ -49,6 +49,16 @@ struct SequenceInfo {
   std::vector<int> obj_ids;                 // objects named in the ground truth
   bool has_timestamps = false;              // frames.json or TUM; otherwise frame position / nominal_rate_hz
   double nominal_rate_hz = 30.0;
+  // Where the intrinsics came from: "scene_camera.json" (BOP, cam_K per frame), "camera.json"
+  // (TUM, our own optional file) or "TUM ROS default (fx=fy=525, cx=319.5, cy=239.5)".
+  std::string intrinsics_source;
+  // Frames that get colour: n_frames (BOP with rgb/), 0 (no colour), or the TUM depth frames
+  // that have an rgb frame within 0.02 s.
+  std::size_t n_frames_with_color = 0;
+  // BOP image folders beside depth/ that are NOT registered to it, each with its own
+  // scene_camera_<type>.json (e.g. "rgb_unregistered", "gray_unregistered"). They are only
+  // reported here; RgbdFrame::color is never read from them.
+  std::vector<std::string> unregistered_image_types;
 };
 
 class SequenceReader {
@@ -97,8 +107,12 @@ class BopSceneWriter {
   BopSceneWriter& operator=(const BopSceneWriter&) = delete;
 
   // Writes depth (and colour) of `frame` under its frame_index as im_id.
+  // Depth in another unit is rescaled to the writer's, rounded to the nearest unit; a value
+  // beyond uint16 becomes 0 (no measurement). Colour must be on every frame or on none.
+  // Throws Error for a duplicate or negative frame_index or unusable intrinsics.
   void Write(const RgbdFrame& frame, const std::vector<GroundTruthPose>& ground_truth = {});
   // Writes scene_camera.json, frames.json and, if any frame had ground truth, scene_gt.json.
+  // May be called again after further Write()s (a checkpoint); each call rewrites all three.
   void Finish();
   [[nodiscard]] std::size_t n_written() const;
 

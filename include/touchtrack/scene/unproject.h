@@ -43,4 +43,8 @@ struct UnprojectResult {
 // oriented towards the camera: n · p < 0.
 [[nodiscard]] UnprojectResult Unproject(const RgbdFrame& frame, const UnprojectParams& params = {});
 
+// The same into `result`, reusing the capacity of its arrays. A frame loop that keeps one
+// result avoids allocating (and page-faulting) ~8 MB of points and normals every frame.
+void UnprojectInto(const RgbdFrame& frame, const UnprojectParams& params, UnprojectResult& result);
+
 }  // namespace touchtrack

@@ -1,0 +1,207 @@
+// BopSceneWriter: images are written as frames come (one PNG each, atomically), the JSON
+// files only by Finish(), from what Write() kept in memory (a few dozen bytes per frame), so
+// a 30 Hz recorder pays no per-frame cost that grows with the sequence.
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/image_codec.h"
+#include "touchtrack/core/error.h"
+#include "touchtrack/io/sequence.h"
+
+namespace touchtrack {
+namespace {
+
+using OrderedJson = nlohmann::ordered_json;
+
+// Depth units closer than this (relative) are the same unit: no rescaling.
+constexpr double kSameUnitTolerance = 1e-6;
+
+// The double whose shortest decimal form is the float's shortest decimal form, so that
+// 476.053619F is written as 476.053619 (not 476.05361938476562) and reads back as the same float.
+double FloatForJson(float value) {
+  std::array<char, 32> text{};
+  const auto [end, ec] = std::to_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc{}) return static_cast<double>(value);
+  *end = '\0';
+  return std::strtod(text.data(), nullptr);
+}
+
+// Millimetres for JSON from a float in metres: the float's shortest decimal times 1000, at
+// 9 significant digits (what a float holds), so 0.0001F m is written as 0.1 (not
+// 0.099999994) and reads back (× 0.001, to float) as the same float.
+double MillimetresForJson(float metres) {
+  std::array<char, 40> text{};
+  std::snprintf(text.data(), text.size(), "%.9g", FloatForJson(metres) * 1000.0);
+  return std::strtod(text.data(), nullptr);
+}
+
+std::string ImageName(std::int64_t im_id) {
+  std::array<char, 32> name{};
+  std::snprintf(name.data(), name.size(), "%06lld.png", static_cast<long long>(im_id));
+  return name.data();
+}
+
+// Depth in the frame's unit → depth in the writer's unit, rounded to the nearest unit. A
+// value too large for uint16 becomes 0 (no measurement) rather than a wrong, clipped depth.
+DepthImage RescaleDepth(const DepthImage& depth, double factor) {
+  DepthImage rescaled(depth.width, depth.height);
+  for (std::size_t i = 0; i < depth.pixels.size(); ++i) {
+    const double value = std::round(static_cast<double>(depth.pixels[i]) * factor);
+    rescaled.pixels[i] = value > 65535.0 ? std::uint16_t{0} : static_cast<std::uint16_t>(value);
+  }
+  return rescaled;
+}
+
+void CreateFolder(const std::filesystem::path& folder) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) throw FileError(folder, "cannot create the folder (" + error.message() + ")");
+}
+
+// {"<im_id>": value, ...} with one im_id per line, in increasing im_id order (as BOP's files).
+std::string JsonByImId(const std::map<std::int64_t, OrderedJson>& entries) {
+  std::string text = "{\n";
+  std::size_t i = 0;
+  for (const auto& [im_id, value] : entries) {
+    text += "  \"" + std::to_string(im_id) + "\": " + value.dump();
+    text += ++i < entries.size() ? ",\n" : "\n";
+  }
+  text += "}\n";
+  return text;
+}
+
+}  // namespace
+
+struct BopSceneWriter::State {
+  struct FrameRecord {
+    CameraIntrinsics intrinsics;
+    double timestamp_s = 0.0;
+    std::vector<GroundTruthPose> ground_truth;
+  };
+  std::filesystem::path folder;
+  BopWriterOptions options;
+  std::map<std::int64_t, FrameRecord> frames;  // by im_id
+  bool any_ground_truth = false;
+  bool finished = false;                       // Finish() ran since the last Write()
+  std::optional<bool> frames_have_color;       // decided by the first frame
+};
+
+BopSceneWriter::BopSceneWriter(std::filesystem::path folder, BopWriterOptions options)
+    : state_(std::make_unique<State>()) {
+  state_->folder = std::move(folder);
+  state_->options = options;
+  if (!std::isfinite(options.depth_unit_m) || options.depth_unit_m <= 0.0F) {
+    throw FieldError(state_->folder, "depth_unit_m",
+                     std::to_string(options.depth_unit_m) + " is not a positive finite number; expected metres per unit > 0");
+  }
+  CreateFolder(state_->folder / "depth");
+  if (options.write_color) CreateFolder(state_->folder / "rgb");
+}
+
+BopSceneWriter::~BopSceneWriter() {
+  if (!state_ || state_->finished) return;
+  try {
+    Finish();
+  } catch (const std::exception& error) {
+    // A destructor cannot throw; this is the one place a writer error can only be printed.
+    std::cerr << "touchtrack: " << error.what() << '\n';
+  } catch (...) {
+    std::cerr << "touchtrack: " << state_->folder.string() << ": cannot finish the BOP scene\n";
+  }
+}
+
+void BopSceneWriter::Write(const RgbdFrame& frame, const std::vector<GroundTruthPose>& ground_truth) {
+  State& s = *state_;
+  const std::string field = "frame_index " + std::to_string(frame.frame_index);
+  if (frame.frame_index < 0) throw FieldError(s.folder, field, "expected a non-negative frame_index (it is the BOP im_id)");
+  if (s.frames.count(frame.frame_index) != 0) {
+    throw FieldError(s.folder, field, "written twice; expected each frame_index (BOP im_id) once");
+  }
+  if (frame.depth.empty()) throw FieldError(s.folder, field, "empty depth image; expected a depth image");
+  if (const auto problem = frame.intrinsics.Problem()) throw FieldError(s.folder, field + ": intrinsics", *problem);
+  if (!std::isfinite(frame.depth_unit_m) || frame.depth_unit_m <= 0.0F) {
+    throw FieldError(s.folder, field + ": depth_unit_m", "expected a positive finite number (metres per unit)");
+  }
+  const bool with_color = s.options.write_color && frame.HasColor();
+  if (with_color && (frame.color.width != frame.depth.width || frame.color.height != frame.depth.height)) {
+    throw FieldError(s.folder, field, "colour is " + std::to_string(frame.color.width) + "x" +
+                                          std::to_string(frame.color.height) + "; expected the depth size " +
+                                          std::to_string(frame.depth.width) + "x" + std::to_string(frame.depth.height));
+  }
+  if (s.frames_have_color && *s.frames_have_color != with_color) {
+    throw FieldError(s.folder, field,
+                     with_color ? "has colour but earlier frames had none; expected colour on every frame or on none"
+                                : "has no colour but earlier frames had; expected colour on every frame or on none");
+  }
+
+  const double factor = static_cast<double>(frame.depth_unit_m) / static_cast<double>(s.options.depth_unit_m);
+  const std::filesystem::path depth_file = s.folder / "depth" / ImageName(frame.frame_index);
+  if (std::abs(factor - 1.0) <= kSameUnitTolerance) {
+    WriteDepthPng(depth_file, frame.depth);
+  } else {
+    WriteDepthPng(depth_file, RescaleDepth(frame.depth, factor));
+  }
+  if (with_color) WriteColorPng(s.folder / "rgb" / ImageName(frame.frame_index), frame.color);
+
+  s.frames_have_color = with_color;
+  s.frames.emplace(frame.frame_index, State::FrameRecord{frame.intrinsics, frame.timestamp_s, ground_truth});
+  s.any_ground_truth = s.any_ground_truth || !ground_truth.empty();
+  s.finished = false;
+}
+
+void BopSceneWriter::Finish() {
+  State& s = *state_;
+  const double depth_scale_mm = MillimetresForJson(s.options.depth_unit_m);
+  std::map<std::int64_t, OrderedJson> cameras;
+  std::map<std::int64_t, OrderedJson> timestamps;
+  std::map<std::int64_t, OrderedJson> poses;
+  for (const auto& [im_id, record] : s.frames) {
+    const CameraIntrinsics& k = record.intrinsics;
+    OrderedJson camera;
+    camera["cam_K"] = {FloatForJson(k.fx_px), 0.0, FloatForJson(k.cx_px), 0.0, FloatForJson(k.fy_px),
+                       FloatForJson(k.cy_px), 0.0, 0.0, 1.0};
+    camera["depth_scale"] = depth_scale_mm;
+    cameras.emplace(im_id, std::move(camera));
+    OrderedJson stamp;
+    stamp["timestamp_s"] = record.timestamp_s;  // nlohmann writes doubles round-trip exact
+    timestamps.emplace(im_id, std::move(stamp));
+    if (!s.any_ground_truth) continue;
+    OrderedJson instances = OrderedJson::array();
+    for (const GroundTruthPose& pose : record.ground_truth) {
+      OrderedJson instance;
+      OrderedJson rotation = OrderedJson::array();
+      for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) rotation.push_back(FloatForJson(pose.camera_T_model.linear()(row, col)));
+      }
+      OrderedJson translation_mm = OrderedJson::array();
+      for (int i = 0; i < 3; ++i) translation_mm.push_back(MillimetresForJson(pose.camera_T_model.translation()(i)));
+      instance["cam_R_m2c"] = std::move(rotation);
+      instance["cam_t_m2c"] = std::move(translation_mm);
+      instance["obj_id"] = pose.obj_id;
+      instances.push_back(std::move(instance));
+    }
+    poses.emplace(im_id, std::move(instances));
+  }
+  // scene_camera.json last: it is what makes the folder a BOP scene for OpenSequence.
+  if (s.any_ground_truth) WriteFileAtomically(s.folder / "scene_gt.json", JsonByImId(poses), FileSync::kToDisk);
+  WriteFileAtomically(s.folder / "frames.json", JsonByImId(timestamps), FileSync::kToDisk);
+  WriteFileAtomically(s.folder / "scene_camera.json", JsonByImId(cameras), FileSync::kToDisk);
+  s.finished = true;
+}
+
+std::size_t BopSceneWriter::n_written() const { return state_->frames.size(); }
+
+}  // namespace touchtrack

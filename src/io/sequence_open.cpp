@@ -1,0 +1,103 @@
+// OpenSequence: which reader a folder needs, decided from the files it holds.
+#include <algorithm>
+#include <array>
+#include <fstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/sequence_readers.h"
+#include "touchtrack/core/error.h"
+#include "touchtrack/io/sequence.h"
+
+namespace touchtrack {
+namespace sequence_detail {
+
+nlohmann::json ReadJsonFile(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw FileError(file, "cannot open the file for reading");
+  if (in.peek() == std::ifstream::traits_type::eof()) throw FileError(file, "invalid JSON: the file is empty");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& error) {
+    // what() is "[json.exception.parse_error.101] parse error at line 3, column 5: ..." (or
+    // "[json.exception.out_of_range.406] number overflow parsing '1e999'").
+    std::string what = error.what();
+    const std::size_t end_of_id = what.find("] ");
+    if (what.rfind("[json.exception.", 0) == 0 && end_of_id != std::string::npos) what.erase(0, end_of_id + 2);
+    throw FileError(file, "invalid JSON: " + what);
+  }
+}
+
+}  // namespace sequence_detail
+
+namespace {
+
+constexpr const char* kNotASequence =
+    "not a sequence folder; expected a BOP scene (scene_camera.json, depth/) or a TUM folder (rgb.txt, depth.txt)";
+// Splits of a BOP dataset root that may hold the scene.
+constexpr std::array<const char*, 3> kBopSplits = {"test", "val", "train"};
+
+bool IsFile(const std::filesystem::path& path) {
+  std::error_code error;
+  return std::filesystem::is_regular_file(path, error);
+}
+
+bool IsBopScene(const std::filesystem::path& folder) { return IsFile(folder / "scene_camera.json"); }
+
+bool IsTumFolder(const std::filesystem::path& folder) {
+  return IsFile(folder / "rgb.txt") && IsFile(folder / "depth.txt");
+}
+
+// Scene folders (with scene_camera.json) under test/, val/ and train/, as "split/scene".
+std::vector<std::filesystem::path> BopScenesUnderRoot(const std::filesystem::path& root) {
+  std::vector<std::filesystem::path> scenes;
+  for (const char* split : kBopSplits) {
+    std::error_code error;
+    if (!std::filesystem::is_directory(root / split, error)) continue;
+    std::vector<std::filesystem::path> in_split;
+    for (const auto& entry : std::filesystem::directory_iterator(root / split, error)) {
+      if (entry.is_directory(error) && IsBopScene(entry.path())) {
+        in_split.push_back(std::filesystem::path(split) / entry.path().filename());
+      }
+    }
+    std::sort(in_split.begin(), in_split.end());
+    scenes.insert(scenes.end(), in_split.begin(), in_split.end());
+  }
+  return scenes;
+}
+
+}  // namespace
+
+std::string_view SequenceFormatName(SequenceFormat format) {
+  switch (format) {
+    case SequenceFormat::kBop: return "BOP";
+    case SequenceFormat::kTum: return "TUM";
+  }
+  return "unknown";
+}
+
+std::unique_ptr<SequenceReader> OpenSequence(const std::filesystem::path& folder) {
+  std::error_code error;
+  if (!std::filesystem::exists(folder, error)) {
+    throw FileError(folder, "no such folder; expected a BOP scene or a TUM folder");
+  }
+  if (!std::filesystem::is_directory(folder, error)) {
+    throw FileError(folder, "not a folder; expected a BOP scene or a TUM folder");
+  }
+  if (IsBopScene(folder)) return sequence_detail::OpenBopScene(folder);
+  if (IsTumFolder(folder)) return sequence_detail::OpenTumFolder(folder);
+  const std::vector<std::filesystem::path> scenes = BopScenesUnderRoot(folder);
+  if (scenes.size() == 1) return sequence_detail::OpenBopScene(folder / scenes.front());
+  if (scenes.size() > 1) {
+    std::string listed;
+    for (const auto& scene : scenes) listed += (listed.empty() ? "" : ", ") + scene.generic_string();
+    throw FileError(folder, "BOP dataset with " + std::to_string(scenes.size()) + " scenes (" + listed +
+                                "); expected one: open a scene folder itself");
+  }
+  throw FileError(folder, kNotASequence);
+}
+
+}  // namespace touchtrack

@@ -1,0 +1,111 @@
+// Runs the real binary: what it prints and how it exits.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_paths.h"
+
+namespace touchtrack {
+namespace {
+
+struct Run {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Runs touchtrack with `arguments` (already shell-quoted where needed).
+Run RunTouchtrack(const std::string& arguments) {
+  const std::filesystem::path dir = testing::ScratchDir("cli-run");
+  const std::string command = std::string("'") + TOUCHTRACK_EXECUTABLE + "' " + arguments + " >'" +
+                              (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
+  const int status = std::system(command.c_str());
+  Run run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = ReadFile(dir / "out");
+  run.err = ReadFile(dir / "err");
+  return run;
+}
+
+TEST(CliTest, InfoDescribesTheBuiltInMug) {
+  const std::filesystem::path mug = testing::RepoDataDir() / "models" / "mug.ply";
+  const Run run = RunTouchtrack("info '" + mug.string() + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("format      PLY binary_little_endian"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("units       mm (a 'units: mm' comment)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("normals     from the file"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("problems    none found"), std::string::npos) << run.out;
+  EXPECT_EQ(run.err, "");
+}
+
+TEST(CliTest, MissingFileIsOneLineAndExitCodeTwo) {
+  const Run run = RunTouchtrack("info /nonexistent/mug.ply");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "touchtrack: /nonexistent/mug.ply: no such file or folder\n");
+  EXPECT_EQ(run.out, "");
+}
+
+TEST(CliTest, TruncatedModelIsOneLineAndExitCodeTwo) {
+  const std::filesystem::path file = testing::ScratchDir("cli-truncated") / "broken.ply";
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << "ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty float x\nproperty float y\n"
+           "property float z\nend_header\n";
+    const std::array<float, 7> some = {0, 0, 0, 1, 1, 1, 2};  // 2⅓ of 10 vertices
+    out.write(reinterpret_cast<const char*>(some.data()), sizeof some);
+  }
+  const Run run = RunTouchtrack("info '" + file.string() + "'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  EXPECT_EQ(run.err.rfind("touchtrack: " + file.string() + ": ", 0), 0U) << run.err;
+}
+
+TEST(CliTest, BadFlagValuesNameTheFlag) {
+  const std::filesystem::path mug = testing::RepoDataDir() / "models" / "mug.ply";
+  Run run = RunTouchtrack("info '" + mug.string() + "' --color 300,0,0");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err,
+            "touchtrack: --color: '300,0,0' is not a colour; expected R,G,B with components 0-255 (e.g. 20,40,120) "
+            "or #rrggbb\n");
+  run = RunTouchtrack("info '" + mug.string() + "' --units cm");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err.rfind("touchtrack: --units: 'cm'", 0), 0U) << run.err;
+  run = RunTouchtrack("frobnicate");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+}
+
+TEST(CliTest, GivenColourOverridesTheModels) {
+  const std::filesystem::path mug = testing::RepoDataDir() / "models" / "mug.ply";
+  const Run run = RunTouchtrack("info '" + mug.string() + "' --color '#102030'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("colour      #102030 (given)"), std::string::npos) << run.out;
+}
+
+TEST(CliTest, ParamsListsEveryStageAndRejectsUnknownOnes) {
+  Run run = RunTouchtrack("params");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("[scene.unproject]"), std::string::npos);
+  EXPECT_NE(run.out.find("  min_depth_m (float, default 0.4, range [0, 20])"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("[scene.pca_normals]"), std::string::npos);
+  run = RunTouchtrack("params scene.unproject");
+  ASSERT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.out.find("[scene.pca_normals]"), std::string::npos) << "filtered to one stage";
+  run = RunTouchtrack("params nosuchstage");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err.rfind("touchtrack: params: 'nosuchstage' is not a stage; expected one of scene.unproject", 0), 0U)
+      << run.err;
+}
+
+}  // namespace
+}  // namespace touchtrack
