@@ -376,11 +376,14 @@ std::string_view ColorSourceName(ColorSource source) {
 LoadedModel LoadModel(const std::filesystem::path& path, const ModelLoadOptions& options) {
   const std::string bytes = ReadWholeFile(path);
   const std::string extension = LowerExtension(path);
-  const char* format_name = extension == ".ply" ? "PLY" : extension == ".stl" ? "STL" : extension == ".obj" ? "OBJ" : nullptr;
-  if (format_name == nullptr) {
+  const char* expected_model = extension == ".ply"   ? "a PLY model"
+                               : extension == ".stl" ? "an STL model"
+                               : extension == ".obj" ? "an OBJ model"
+                                                     : nullptr;
+  if (expected_model == nullptr) {
     throw FileError(path, "unknown model format '" + extension + "'; expected .ply, .stl or .obj");
   }
-  if (bytes.empty()) throw FileError(path, std::string("the file is empty; expected a ") + format_name + " model");
+  if (bytes.empty()) throw FileError(path, std::string("the file is empty; expected ") + expected_model);
 
   ModelFileContents contents = extension == ".ply"   ? ReadPly(path, bytes)
                                : extension == ".stl" ? ReadStl(path, bytes)

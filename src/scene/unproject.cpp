@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,11 +50,17 @@ constexpr float kTiny = 1e-30F;
 inline float Either(float mask_a, float mask_b) { return mask_a + mask_b - mask_a * mask_b; }
 
 // The one in-range test, shared by the counting and the main pass so that they agree:
-// z in metres when the raw depth is non-zero and within [min_m, max_m], else 0. Branch-free.
+// 1 when z is positive, finite and within [min_m, max_m] (never for a NaN z from a strange
+// depth unit), else 0. Branch-free.
+inline int InRange(float z_m, float min_m, float max_m) {
+  return static_cast<int>(z_m > 0.0F) & static_cast<int>(z_m >= min_m) & static_cast<int>(z_m <= max_m) &
+         static_cast<int>(z_m < std::numeric_limits<float>::infinity());
+}
+
+// z in metres when in range, else +0.
 inline float InRangeDepthM(std::uint16_t raw, float unit_m, float min_m, float max_m) {
   const float z_m = static_cast<float>(raw) * unit_m;
-  const int in_range = static_cast<int>(raw != 0) & static_cast<int>(z_m >= min_m) & static_cast<int>(z_m <= max_m);
-  return static_cast<float>(in_range) * z_m;
+  return InRange(z_m, min_m, max_m) != 0 ? z_m : 0.0F;
 }
 
 // z == 0 as one integer compare (z is never -0 or NaN here).
@@ -187,8 +194,11 @@ void UnprojectInto(const RgbdFrame& frame, const UnprojectParams& params, Unproj
   result.n_pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   result.n_fallback_normals = 0;
   std::size_t n_in_range = 0;
-  for (std::size_t i = 0; i < result.n_pixels; ++i) {
-    n_in_range += static_cast<std::size_t>(InRangeDepthM(depth[i], unit_m, min_m, max_m) > 0.0F);
+  for (int y = 0; y < height; ++y) {
+    const std::uint16_t* depth_row = depth + static_cast<std::ptrdiff_t>(y) * width;
+    int n_row = 0;  // an int per row so that the loop vectorises
+    for (int x = 0; x < width; ++x) n_row += InRange(static_cast<float>(depth_row[x]) * unit_m, min_m, max_m);
+    n_in_range += static_cast<std::size_t>(n_row);
   }
   result.n_in_range = n_in_range;
 

@@ -99,8 +99,8 @@ TEST(DiagnoseMeshTest, PointOnlyScanHasNoUnreferencedVertices) {
 }
 
 TEST(DiagnoseMeshTest, SplitVerticesMakeBoundariesByIndex) {
-  // Two triangles sharing an edge by position but not by index: two touching open loops
-  // joined at nothing, so two holes of three edges each.
+  // Two triangles sharing an edge by position but not by index: by index they are two
+  // separate triangles, so two holes of three edges each.
   Mesh split;
   split.vertices = {{0.0F, 0.0F, 0.0F}, {1.0F, 0.0F, 0.0F}, {0.0F, 1.0F, 0.0F},
                     {1.0F, 0.0F, 0.0F}, {0.0F, 1.0F, 0.0F}, {1.0F, 1.0F, 0.0F}};

@@ -679,8 +679,8 @@ TEST_F(ModelLoaderErrorTest, MissingEmptyAndUnknownFiles) {
   EXPECT_EQ(ErrorOf(dir_ / "absent.ply"), P("absent.ply") + ": no such file; expected a model file (.ply, .stl or .obj)");
   EXPECT_EQ(ErrorOf(dir_), dir_.string() + ": is a folder; expected a model file (.ply, .stl or .obj)");
   EXPECT_EQ(ErrorFor("empty.ply", ""), P("empty.ply") + ": the file is empty; expected a PLY model");
-  EXPECT_EQ(ErrorFor("empty.stl", ""), P("empty.stl") + ": the file is empty; expected a STL model");
-  EXPECT_EQ(ErrorFor("empty.obj", ""), P("empty.obj") + ": the file is empty; expected a OBJ model");
+  EXPECT_EQ(ErrorFor("empty.stl", ""), P("empty.stl") + ": the file is empty; expected an STL model");
+  EXPECT_EQ(ErrorFor("empty.obj", ""), P("empty.obj") + ": the file is empty; expected an OBJ model");
   EXPECT_EQ(ErrorFor("model.xyz", "1 2 3\n"), P("model.xyz") + ": unknown model format '.xyz'; expected .ply, .stl or .obj");
   EXPECT_EQ(ErrorFor("model", "ply\n"), P("model") + ": unknown model format ''; expected .ply, .stl or .obj");
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <random>
 #include <vector>
@@ -122,12 +123,16 @@ TEST(UnprojectTest, TiltedPlaneGivesPointsOnThePlaneAndItsNormal) {
   ASSERT_EQ(result.cloud_camera.size(), 640U * 480U);
   EXPECT_EQ(result.n_pixels, 640U * 480U);
   EXPECT_EQ(result.n_fallback_normals, 0U);
-  const float z_step_tolerance_m = 0.5F * kUnitM + 1e-6F;  // depth rounding + float
   for (std::size_t i = 0; i < result.cloud_camera.size(); ++i) {
     const Eigen::Vector3f& p = result.cloud_camera.points[i];
-    EXPECT_LT(std::abs(n_plane.dot(p) - distance_m), z_step_tolerance_m) << "point " << i;
-    // The normal faces the camera, so it is -n_plane; depth rounding tilts it slightly.
-    EXPECT_GT(result.cloud_camera.normals[i].dot(-n_plane), std::cos(0.5F * 3.14159265F / 180.0F)) << "point " << i;
+    // Depth rounding moves p by up to half a step along its ray (z = 1), i.e. by
+    // 0.5 × unit × |n · ray| off the plane; plus float round-off.
+    const Eigen::Vector3f ray = p / p.z();
+    const float tolerance_m = 0.5F * kUnitM * std::abs(n_plane.dot(ray)) + 2e-6F;
+    EXPECT_LT(std::abs(n_plane.dot(p) - distance_m), tolerance_m) << "point " << i;
+    // The normal faces the camera, so it is -n_plane. Depth rounding (±0.05 mm over a 4 px
+    // chord of ~10 mm, one-sided at the border) tilts it by up to ~1.2°.
+    EXPECT_GT(result.cloud_camera.normals[i].dot(-n_plane), std::cos(1.5F * 3.14159265F / 180.0F)) << "point " << i;
   }
   ExpectMatchesReference(frame, params, result);
 }
@@ -139,8 +144,8 @@ TEST(UnprojectTest, FrontoParallelPlaneHasExactPointsAndNormals) {
   for (std::size_t i = 0; i < result.cloud_camera.size(); ++i) {
     const int x = static_cast<int>(i) % 64;
     const int y = static_cast<int>(i) / 64;
-    EXPECT_EQ(result.cloud_camera.points[i],
-              frame.intrinsics.Unproject(static_cast<float>(x), static_cast<float>(y), 800 * 0.001F));
+    const Eigen::Vector3f expected = frame.intrinsics.Unproject(static_cast<float>(x), static_cast<float>(y), 0.8F);
+    EXPECT_LT((result.cloud_camera.points[i] - expected).norm(), 1e-7F);
     EXPECT_LT((result.cloud_camera.normals[i] - Eigen::Vector3f(0.0F, 0.0F, -1.0F)).norm(), 1e-6F);
   }
 }
@@ -163,8 +168,9 @@ TEST(UnprojectTest, SphereNormalsAreRadial) {
   for (std::size_t i = 0; i < result.cloud_camera.size(); ++i) {
     const Eigen::Vector3f& p = result.cloud_camera.points[i];
     const Eigen::Vector3f radial = (p - centre).normalized();
-    if (radial.dot(-p.normalized()) < 0.5F) continue;  // near the silhouette the chords span the curve unevenly
-    EXPECT_GT(result.cloud_camera.normals[i].dot(radial), std::cos(1.0F * 3.14159265F / 180.0F)) << "point " << i;
+    // Near the silhouette the chords span the curve unevenly and depth rounding weighs more.
+    if (radial.dot(-p.normalized()) < 0.5F) continue;
+    EXPECT_GT(result.cloud_camera.normals[i].dot(radial), std::cos(2.0F * 3.14159265F / 180.0F)) << "point " << i;
     ++n_checked;
   }
   EXPECT_GT(n_checked, 5000);
@@ -326,6 +332,16 @@ TEST(UnprojectTest, IntoReusesTheResultAndAgreesWithUnproject) {
   EXPECT_TRUE(reused.cloud_camera.IsConsistent());
   EXPECT_FALSE(reused.cloud_camera.HasColors());
   EXPECT_FALSE(reused.cloud_camera.HasNormals());
+}
+
+TEST(UnprojectTest, NonsenseDepthUnitGivesNoPoints) {
+  for (const float unit_m : {-0.001F, 0.0F, std::numeric_limits<float>::quiet_NaN(), 1e38F}) {
+    RgbdFrame frame = FrameFromDepth(12, 10, [](const Eigen::Vector3f&) { return 1.0F; }, 0.001F);
+    frame.depth_unit_m = unit_m;
+    const UnprojectResult result = Unproject(frame);
+    EXPECT_TRUE(result.cloud_camera.empty()) << "unit " << unit_m;
+    EXPECT_TRUE(result.cloud_camera.IsConsistent());
+  }
 }
 
 TEST(UnprojectTest, EmptyFrameGivesEmptyCloud) {

@@ -1,0 +1,1 @@
+touchtrack_add_library(sim SOURCES procedural_mug.cpp DEPS touchtrack::core)
