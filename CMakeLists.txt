@@ -36,9 +36,7 @@ set(TOUCHTRACK_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data CACHE PATH
     "Folder of real test data (models/, real/); tests that need it skip where absent")
 
 add_subdirectory(src)
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/sim/CMakeLists.txt)  # TEMPORARY while sim lands
-  add_subdirectory(apps)
-endif()
+add_subdirectory(apps)
 
 if(TOUCHTRACK_BUILD_TESTS)
   enable_testing()
