@@ -1,4 +1,5 @@
-// DiagnoseMesh: counts of what is wrong or unusual about a mesh, by index topology.
+// DiagnoseMesh: counts of what is wrong or unusual about a mesh, by the topology of its
+// welded positions (vertices split at creases count as one).
 //
 // Everything is O(n log n): edges and face vertex sets are sorted, positions hashed.
 // - A face is degenerate when an index repeats within it, or its area is zero up to float
@@ -68,12 +69,22 @@ MeshDiagnostics DiagnoseMesh(const Mesh& mesh) {
   MeshDiagnostics out;
   const std::size_t n_vertices = mesh.vertices.size();
 
-  // Duplicate vertices: exactly the same position as an earlier one (-0 == +0).
+  // Vertices at one position are one point of the surface: a mesh splits them at creases
+  // so each side keeps its own normal. Topology (edges, holes, duplicate faces) is taken
+  // over these welded positions; a vertex is a duplicate only when its normal and colour
+  // equal those of the earlier vertex at its position too.
+  std::vector<std::size_t> welded(n_vertices);
   {
     std::unordered_map<Eigen::Vector3f, std::size_t, PositionHash> first_at;
     first_at.reserve(n_vertices);
     for (std::size_t i = 0; i < n_vertices; ++i) {
-      if (!first_at.emplace(mesh.vertices[i] + Eigen::Vector3f::Zero(), i).second) ++out.n_duplicate_vertices;
+      const auto [it, inserted] = first_at.emplace(mesh.vertices[i] + Eigen::Vector3f::Zero(), i);
+      welded[i] = it->second;
+      if (inserted) continue;
+      const std::size_t first = it->second;
+      const bool same_normal = !mesh.HasNormals() || mesh.normals[i] == mesh.normals[first];
+      const bool same_colour = !mesh.HasColors() || mesh.colors[i] == mesh.colors[first];
+      if (same_normal && same_colour) ++out.n_duplicate_vertices;
     }
   }
   if (mesh.faces.empty()) return out;
@@ -88,19 +99,21 @@ MeshDiagnostics DiagnoseMesh(const Mesh& mesh) {
       assert(face[k] >= 0 && static_cast<std::size_t>(face[k]) < n_vertices);
       referenced[static_cast<std::size_t>(face[k])] = true;
     }
-    std::array<int, 3> sorted{face[0], face[1], face[2]};
+    const bool repeated_index = face[0] == face[1] || face[1] == face[2] || face[2] == face[0];
+    std::array<int, 3> sorted{};
+    for (int k = 0; k < 3; ++k) sorted[k] = static_cast<int>(welded[static_cast<std::size_t>(face[k])]);
     std::sort(sorted.begin(), sorted.end());
     vertex_sets.push_back(sorted);
-    const bool repeated_index = sorted[0] == sorted[1] || sorted[1] == sorted[2];
+    const bool welded_repeat = sorted[0] == sorted[1] || sorted[1] == sorted[2];
     if (repeated_index ||
         HasZeroArea(mesh.vertices[static_cast<std::size_t>(face[0])], mesh.vertices[static_cast<std::size_t>(face[1])],
                     mesh.vertices[static_cast<std::size_t>(face[2])])) {
       ++out.n_degenerate_faces;
     }
-    if (repeated_index) continue;
+    if (repeated_index || welded_repeat) continue;
     for (int k = 0; k < 3; ++k) {
-      const auto a = static_cast<std::uint32_t>(face[k]);
-      const auto b = static_cast<std::uint32_t>(face[(k + 1) % 3]);
+      const auto a = static_cast<std::uint32_t>(welded[static_cast<std::size_t>(face[k])]);
+      const auto b = static_cast<std::uint32_t>(welded[static_cast<std::size_t>(face[(k + 1) % 3])]);
       edges.push_back((static_cast<std::uint64_t>(std::min(a, b)) << 32U) | std::max(a, b));
     }
   }

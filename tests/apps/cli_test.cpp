@@ -1,6 +1,7 @@
 // Runs the real binary: what it prints and how it exits.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -13,7 +14,7 @@
 namespace touchtrack {
 namespace {
 
-struct Run {
+struct CommandRun {
   int exit_code = -1;
   std::string out;  // stdout
   std::string err;  // stderr
@@ -25,12 +26,14 @@ std::string ReadFile(const std::filesystem::path& path) {
 }
 
 // Runs touchtrack with `arguments` (already shell-quoted where needed).
-Run RunTouchtrack(const std::string& arguments) {
-  const std::filesystem::path dir = testing::ScratchDir("cli-run");
+CommandRun RunTouchtrack(const std::string& arguments) {
+  // One folder per test: ctest runs tests in parallel processes.
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = testing::ScratchDir(std::string("cli-") + test->name());
   const std::string command = std::string("'") + TOUCHTRACK_EXECUTABLE + "' " + arguments + " >'" +
                               (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
   const int status = std::system(command.c_str());
-  Run run;
+  CommandRun run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.out = ReadFile(dir / "out");
   run.err = ReadFile(dir / "err");
@@ -39,7 +42,7 @@ Run RunTouchtrack(const std::string& arguments) {
 
 TEST(CliTest, InfoDescribesTheBuiltInMug) {
   const std::filesystem::path mug = testing::RepoDataDir() / "models" / "mug.ply";
-  const Run run = RunTouchtrack("info '" + mug.string() + "'");
+  const CommandRun run = RunTouchtrack("info '" + mug.string() + "'");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("format      PLY binary_little_endian"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("units       mm (a 'units: mm' comment)"), std::string::npos) << run.out;
@@ -49,7 +52,7 @@ TEST(CliTest, InfoDescribesTheBuiltInMug) {
 }
 
 TEST(CliTest, MissingFileIsOneLineAndExitCodeTwo) {
-  const Run run = RunTouchtrack("info /nonexistent/mug.ply");
+  const CommandRun run = RunTouchtrack("info /nonexistent/mug.ply");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.err, "touchtrack: /nonexistent/mug.ply: no such file or folder\n");
   EXPECT_EQ(run.out, "");
@@ -64,7 +67,7 @@ TEST(CliTest, TruncatedModelIsOneLineAndExitCodeTwo) {
     const std::array<float, 7> some = {0, 0, 0, 1, 1, 1, 2};  // 2⅓ of 10 vertices
     out.write(reinterpret_cast<const char*>(some.data()), sizeof some);
   }
-  const Run run = RunTouchtrack("info '" + file.string() + "'");
+  const CommandRun run = RunTouchtrack("info '" + file.string() + "'");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
   EXPECT_EQ(run.err.rfind("touchtrack: " + file.string() + ": ", 0), 0U) << run.err;
@@ -72,7 +75,7 @@ TEST(CliTest, TruncatedModelIsOneLineAndExitCodeTwo) {
 
 TEST(CliTest, BadFlagValuesNameTheFlag) {
   const std::filesystem::path mug = testing::RepoDataDir() / "models" / "mug.ply";
-  Run run = RunTouchtrack("info '" + mug.string() + "' --color 300,0,0");
+  CommandRun run = RunTouchtrack("info '" + mug.string() + "' --color 300,0,0");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.err,
             "touchtrack: --color: '300,0,0' is not a colour; expected R,G,B with components 0-255 (e.g. 20,40,120) "
@@ -87,13 +90,13 @@ TEST(CliTest, BadFlagValuesNameTheFlag) {
 
 TEST(CliTest, GivenColourOverridesTheModels) {
   const std::filesystem::path mug = testing::RepoDataDir() / "models" / "mug.ply";
-  const Run run = RunTouchtrack("info '" + mug.string() + "' --color '#102030'");
+  const CommandRun run = RunTouchtrack("info '" + mug.string() + "' --color '#102030'");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("colour      #102030 (given)"), std::string::npos) << run.out;
 }
 
 TEST(CliTest, ParamsListsEveryStageAndRejectsUnknownOnes) {
-  Run run = RunTouchtrack("params");
+  CommandRun run = RunTouchtrack("params");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("[scene.unproject]"), std::string::npos);
   EXPECT_NE(run.out.find("  min_depth_m (float, default 0.4, range [0, 20])"), std::string::npos) << run.out;

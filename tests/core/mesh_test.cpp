@@ -98,17 +98,25 @@ TEST(DiagnoseMeshTest, PointOnlyScanHasNoUnreferencedVertices) {
   EXPECT_EQ(d.n_boundary_edges, 0U);
 }
 
-TEST(DiagnoseMeshTest, SplitVerticesMakeBoundariesByIndex) {
-  // Two triangles sharing an edge by position but not by index: by index they are two
-  // separate triangles, so two holes of three edges each.
+TEST(DiagnoseMeshTest, VerticesSplitAtOnePositionAreOneSurfacePoint) {
+  // Two triangles sharing an edge by position but not by index: welded, they are one quad
+  // with one boundary loop of four edges.
   Mesh split;
   split.vertices = {{0.0F, 0.0F, 0.0F}, {1.0F, 0.0F, 0.0F}, {0.0F, 1.0F, 0.0F},
                     {1.0F, 0.0F, 0.0F}, {0.0F, 1.0F, 0.0F}, {1.0F, 1.0F, 0.0F}};
   split.faces = {{0, 1, 2}, {3, 5, 4}};
-  const MeshDiagnostics d = DiagnoseMesh(split);
-  EXPECT_EQ(d.n_duplicate_vertices, 2U);
-  EXPECT_EQ(d.n_boundary_edges, 6U);
-  EXPECT_EQ(d.n_holes, 2U);
+  MeshDiagnostics d = DiagnoseMesh(split);
+  EXPECT_EQ(d.n_duplicate_vertices, 2U) << "without normals the copies are redundant";
+  EXPECT_EQ(d.n_boundary_edges, 4U);
+  EXPECT_EQ(d.n_holes, 1U);
+
+  // Split at a crease, each copy with its own normal: not a duplicate, still one surface.
+  split.normals = {Eigen::Vector3f::UnitZ(), Eigen::Vector3f::UnitZ(), Eigen::Vector3f::UnitZ(),
+                   Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitX()};
+  d = DiagnoseMesh(split);
+  EXPECT_EQ(d.n_duplicate_vertices, 0U);
+  EXPECT_EQ(d.n_boundary_edges, 4U);
+  EXPECT_EQ(d.n_holes, 1U);
 }
 
 }  // namespace

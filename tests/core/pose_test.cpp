@@ -81,9 +81,11 @@ TEST(PoseTest, CompositionOfRotationsAboutOneAxisAddsTwists) {
   // exp(a) exp(b) = exp(a + b) when a and b commute (same rotation axis, translation along it).
   const Eigen::Vector3f axis = Eigen::Vector3f(0.3F, -0.4F, 0.866F).normalized();
   Vector6f a;
-  a << 0.2F * axis, 0.7F * axis;
+  a.head<3>() = 0.2F * axis;
+  a.tail<3>() = 0.7F * axis;
   Vector6f b;
-  b << -0.05F * axis, 0.9F * axis;
+  b.head<3>() = -0.05F * axis;
+  b.tail<3>() = 0.9F * axis;
   const Pose composed = ExpSE3(a) * ExpSE3(b);
   EXPECT_LT((composed.matrix() - ExpSE3(a + b).matrix()).cwiseAbs().maxCoeff(), 1e-5F);
 }

@@ -317,7 +317,10 @@ TEST(ModelLoaderTest, BadFileNormalsAreRecomputedAndInwardOnesFlipped) {
                       "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
     for (std::size_t i = 0; i < 8; ++i) {
       ply += std::to_string(corners[i].x()) + " " + std::to_string(corners[i].y()) + " " + std::to_string(corners[i].z());
-      for (int k = 0; k < 3; ++k) ply += " " + (std::isnan(normals[i][k]) ? std::string("nan") : std::to_string(normals[i][k]));
+      for (int k = 0; k < 3; ++k) {
+        ply += ' ';
+        ply += std::isnan(normals[i][k]) ? std::string("nan") : std::to_string(normals[i][k]);
+      }
       ply += "\n";
     }
     for (const auto& q : kCubeQuads) ply += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) + " " + std::to_string(q[3]) + "\n";

@@ -46,8 +46,10 @@ struct AxisAlignedBox {
 // What is wrong or unusual about a mesh, for `touchtrack info`.
 struct MeshDiagnostics {
   std::size_t n_degenerate_faces = 0;    // zero area, or an index repeated within the face
-  std::size_t n_duplicate_faces = 0;     // same vertex set as an earlier face
-  std::size_t n_duplicate_vertices = 0;  // exactly the same position as an earlier vertex
+  // Topology is that of the welded positions: vertices at one position (a mesh splits them
+  // at creases so each side keeps its normal) are one surface point.
+  std::size_t n_duplicate_faces = 0;     // same (welded) vertex set as an earlier face
+  std::size_t n_duplicate_vertices = 0;  // same position, normal and colour as an earlier vertex: redundant
   std::size_t n_unreferenced_vertices = 0;
   std::size_t n_boundary_edges = 0;      // edges used by one face only: holes (0 = closed surface)
   std::size_t n_non_manifold_edges = 0;  // edges used by more than two faces
