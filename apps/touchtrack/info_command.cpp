@@ -71,7 +71,10 @@ void PrintModel(const std::filesystem::path& path, const ModelLoadOptions& optio
   PrintRow(out, "normals", model.normal_source == NormalSource::kFile
                                ? std::string("from the file")
                                : "computed: " + std::string(NormalSourceName(model.normal_source)));
-  PrintRow(out, "colour", FormatColor(model.solid_color) + " (" + std::string(ColorSourceName(model.color_source)) + ")");
+  PrintRow(out, "colour", model.color_source == ColorSource::kNone
+                              ? "none in the file (grey " + FormatColor(model.solid_color) + " assumed)"
+                              : FormatColor(model.solid_color) + " (" +
+                                    std::string(ColorSourceName(model.color_source)) + ")");
   const std::vector<std::string> problems = MeshProblems(DiagnoseMesh(mesh), mesh.HasFaces());
   if (problems.empty() && model.warnings.empty()) {
     PrintRow(out, "problems", "none found");
@@ -82,8 +85,9 @@ void PrintModel(const std::filesystem::path& path, const ModelLoadOptions& optio
 
 std::string FrameIdRange(const std::vector<std::int64_t>& ids) {
   if (ids.empty()) return "none";
+  if (ids.size() == 1) return "id " + std::to_string(ids.front());
   const bool contiguous = ids.back() - ids.front() + 1 == static_cast<std::int64_t>(ids.size());
-  return std::to_string(ids.front()) + (contiguous ? "–" : " … ") + std::to_string(ids.back()) +
+  return "ids " + std::to_string(ids.front()) + (contiguous ? "–" : " … ") + std::to_string(ids.back()) +
          (contiguous ? "" : " (not contiguous)");
 }
 
@@ -93,13 +97,20 @@ void PrintSequence(const std::filesystem::path& folder) {
   std::ostream& out = std::cout;
   out << "sequence " << info.path.string() << "\n";
   PrintRow(out, "format", std::string(SequenceFormatName(info.format)));
-  PrintRow(out, "frames", std::to_string(info.n_frames) + " (ids " + FrameIdRange(info.frame_ids) + ")");
-  PrintRow(out, "depth", std::to_string(info.depth_width_px) + "x" + std::to_string(info.depth_height_px) +
-                             ", " + Mm(info.depth_unit_m, 6) + " mm per unit");
-  PrintRow(out, "colour", info.has_color ? "registered to depth" : "none registered");
+  PrintRow(out, "frames", std::to_string(info.n_frames) + " (" + FrameIdRange(info.frame_ids) + ")");
+  std::ostringstream depth;
+  depth << info.depth_width_px << "x" << info.depth_height_px << ", "
+        << static_cast<double>(info.depth_unit_m) * 1000.0 << " mm per unit";
+  PrintRow(out, "depth", depth.str());
+  std::string colour = info.has_color ? "registered to depth, on " + std::to_string(info.n_frames_with_color) +
+                                            " of " + std::to_string(info.n_frames) + " frames"
+                                      : "none registered";
+  for (const std::string& type : info.unregistered_image_types) colour += "; " + type + "/ (not used)";
+  PrintRow(out, "colour", colour);
   const CameraIntrinsics& k = info.intrinsics;
   std::ostringstream intrinsics;
   intrinsics << "fx " << k.fx_px << " fy " << k.fy_px << " cx " << k.cx_px << " cy " << k.cy_px << " px";
+  intrinsics << " (" << info.intrinsics_source << ")";
   PrintRow(out, "intrinsics", intrinsics.str());
   std::ostringstream rate;
   rate << "none: frames assumed " << info.nominal_rate_hz << " Hz apart";
@@ -116,10 +127,15 @@ void PrintSequence(const std::filesystem::path& folder) {
   // The first frame, decoded: how much of it holds depth, and over what range.
   const RgbdFrame first = reader->ReadFrame(0);
   std::size_t n_valid = 0;
+  std::size_t n_saturated = 0;  // at the largest storable value: sensor outliers, not depth
   std::uint16_t lowest = 0xFFFF;
   std::uint16_t highest = 0;
   for (std::uint16_t value : first.depth.pixels) {
     if (value == 0) continue;
+    if (value == 0xFFFF) {
+      ++n_saturated;
+      continue;
+    }
     ++n_valid;
     lowest = std::min(lowest, value);
     highest = std::max(highest, value);
@@ -130,10 +146,15 @@ void PrintSequence(const std::filesystem::path& folder) {
   if (n_valid == 0) {
     PrintRow(out, "problem", "the first frame has no depth at all (every pixel 0)");
   } else {
-    std::snprintf(line, sizeof line, "%.1f %% of pixels have depth, %s – %s mm", percent,
+    std::snprintf(line, sizeof line, "%zu of %zu pixels have depth (%.1f %%), %s – %s mm", n_valid,
+                  first.depth.size(), percent,
                   Mm(static_cast<float>(lowest) * first.depth_unit_m).c_str(),
                   Mm(static_cast<float>(highest) * first.depth_unit_m).c_str());
-    PrintRow(out, "frame 0", line);
+    PrintRow(out, "first frame", line);
+  }
+  if (n_saturated > 0) {
+    PrintRow(out, "problem", "the first frame has " + std::to_string(n_saturated) +
+                                 " pixels at 65535, the largest storable value: outliers, not depth");
   }
 }
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "test_paths.h"
+#include "touchtrack/io/sequence.h"
 
 namespace touchtrack {
 namespace {
@@ -108,6 +109,51 @@ TEST(CliTest, ParamsListsEveryStageAndRejectsUnknownOnes) {
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.err.rfind("touchtrack: params: 'nosuchstage' is not a stage; expected one of scene.unproject", 0), 0U)
       << run.err;
+}
+
+TEST(CliTest, InfoDescribesASequenceFolder) {
+  const std::filesystem::path folder = testing::ScratchDir("cli-sequence") / "scene";
+  {
+    BopSceneWriter writer(folder);
+    for (int index = 0; index < 3; ++index) {
+      RgbdFrame frame;
+      frame.depth = DepthImage(64, 48, 1000);  // 1 m everywhere
+      frame.depth.at(0, 0) = 0;                // one pixel without depth
+      frame.intrinsics = {64, 48, 50.0F, 50.0F, 31.5F, 23.5F};
+      frame.frame_index = 10 + index;
+      frame.timestamp_s = 0.1 * index;
+      writer.Write(frame, {GroundTruthPose{3, Pose::Identity()}});
+    }
+    writer.Finish();
+  }
+  const CommandRun run = RunTouchtrack("info '" + folder.string() + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("format      BOP"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("frames      3 (ids 10–12)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("depth       64x48, 1 mm per unit"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("truth       object poses, obj_id 3"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("first frame 3071 of 3072 pixels have depth (100.0 %), 1000.0 – 1000.0 mm"), std::string::npos) << run.out;
+}
+
+TEST(CliTest, InfoOnAFolderThatIsNoSequenceSaysWhatWasExpected) {
+  const std::filesystem::path folder = testing::ScratchDir("cli-not-a-sequence");
+  const CommandRun run = RunTouchtrack("info '" + folder.string() + "'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "touchtrack: " + folder.string() +
+                         ": not a sequence folder; expected a BOP scene (scene_camera.json, depth/) or a TUM folder "
+                         "(rgb.txt, depth.txt)\n");
+}
+
+TEST(CliTest, GenerateWritesAMugWithTheGivenParameters) {
+  const std::filesystem::path file = testing::ScratchDir("cli-generate") / "tall.ply";
+  CommandRun run = RunTouchtrack("generate mug -o '" + file.string() + "' --set height_m=0.15");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  run = RunTouchtrack("info '" + file.string() + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find(" x 150.0 mm"), std::string::npos) << run.out;
+  run = RunTouchtrack("generate mug -o '" + file.string() + "' --set height_m");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "touchtrack: --set: 'height_m' is not a setting; expected name=value\n");
 }
 
 }  // namespace
