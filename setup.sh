@@ -18,7 +18,7 @@ esac
 packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libnanoflann-dev libopencv-dev libassimp-dev nlohmann-json3-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
 
 missing=()
@@ -38,8 +38,13 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc)
-cmake --preset release >/dev/null
-cmake --build --preset release -j "$jobs"
+log=build/setup-build.log
+mkdir -p build
+if ! { cmake --preset release && cmake --build --preset release -j "$jobs"; } >"$log" 2>&1; then
+  tail -n 40 "$log" >&2
+  echo "setup.sh: the build failed; the whole log is $log" >&2
+  exit 1
+fi
 
 case "$mode" in
   demo)

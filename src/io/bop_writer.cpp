@@ -132,6 +132,12 @@ void BopSceneWriter::Write(const RgbdFrame& frame, const std::vector<GroundTruth
   }
   if (frame.depth.empty()) throw FieldError(s.folder, field, "empty depth image; expected a depth image");
   if (const auto problem = frame.intrinsics.Problem()) throw FieldError(s.folder, field + ": intrinsics", *problem);
+  if (frame.intrinsics.width_px != frame.depth.width || frame.intrinsics.height_px != frame.depth.height) {
+    throw FieldError(s.folder, field + ": intrinsics",
+                     "are for a " + std::to_string(frame.intrinsics.width_px) + "x" +
+                         std::to_string(frame.intrinsics.height_px) + " image; expected the depth size " +
+                         std::to_string(frame.depth.width) + "x" + std::to_string(frame.depth.height));
+  }
   if (!std::isfinite(frame.depth_unit_m) || frame.depth_unit_m <= 0.0F) {
     throw FieldError(s.folder, field + ": depth_unit_m", "expected a positive finite number (metres per unit)");
   }

@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <zlib.h>
 
 #include "touchtrack/core/error.h"
 
@@ -80,9 +81,31 @@ PngHeader ParsePngHeader(const std::filesystem::path& file, const unsigned char*
   return header;
 }
 
+// A PNG's chunk structure, checked before decoding: every chunk lies inside the file, its
+// CRC matches, and IEND is reached. libpng reports a truncated or corrupt stream by printing
+// "libpng error: ..." to stderr before OpenCV gives up; checking first keeps the error to
+// our one line. (A stream corrupt beneath valid CRCs, as a fuzzer makes, still reaches libpng.)
+void CheckPngChunks(const std::filesystem::path& file, const std::vector<unsigned char>& bytes) {
+  std::size_t offset = kPngSignature.size();
+  while (true) {
+    if (bytes.size() - offset < 12) throw CannotDecode(file);  // length, type and CRC at least
+    const std::uint32_t n_data = BigEndian32(bytes.data() + offset);
+    if (n_data > bytes.size() - offset - 12) throw CannotDecode(file);
+    const unsigned char* type = bytes.data() + offset + 4;
+    const auto crc = static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), type, n_data + 4));
+    if (crc != BigEndian32(type + 4 + n_data)) throw CannotDecode(file);
+    if (std::memcmp(type, "IEND", 4) == 0) return;
+    offset += 12 + n_data;
+  }
+}
+
 // Decodes with OpenCV, keeping depth and channels as stored; never returns an empty Mat.
 cv::Mat Decode(const std::filesystem::path& file, const std::vector<unsigned char>& bytes) {
   if (bytes.empty()) throw CannotDecode(file);
+  if (bytes.size() >= kPngSignature.size() &&
+      std::memcmp(bytes.data(), kPngSignature.data(), kPngSignature.size()) == 0) {
+    CheckPngChunks(file, bytes);
+  }
   cv::Mat decoded;
   try {
     decoded = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1,

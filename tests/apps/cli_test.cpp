@@ -156,5 +156,24 @@ TEST(CliTest, GenerateWritesAMugWithTheGivenParameters) {
   EXPECT_EQ(run.err, "touchtrack: --set: 'height_m' is not a setting; expected name=value\n");
 }
 
+TEST(CliTest, TruncatedDepthImageIsOurOneLineOnly) {
+  const std::filesystem::path folder = testing::ScratchDir("cli-truncated-png") / "scene";
+  {
+    BopSceneWriter writer(folder);
+    RgbdFrame frame;
+    frame.depth = DepthImage(64, 48);
+    frame.intrinsics = {64, 48, 50.0F, 50.0F, 31.5F, 23.5F};
+    for (std::size_t i = 0; i < frame.depth.size(); ++i) frame.depth.pixels[i] = static_cast<std::uint16_t>(500 + i);
+    writer.Write(frame);
+    writer.Finish();
+  }
+  const std::filesystem::path png = folder / "depth" / "000000.png";
+  std::filesystem::resize_file(png, std::filesystem::file_size(png) / 2);
+  const CommandRun run = RunTouchtrack("info '" + folder.string() + "'");
+  EXPECT_EQ(run.exit_code, 2);
+  // libpng would print its own "libpng error: ..." line first; the chunk check prevents it.
+  EXPECT_EQ(run.err, "touchtrack: " + png.string() + ": cannot decode the image (corrupt or truncated?)\n");
+}
+
 }  // namespace
 }  // namespace touchtrack

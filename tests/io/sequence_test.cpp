@@ -213,6 +213,17 @@ TEST(BopWriterTest, ColourOnSomeFramesOnlyIsAnError) {
                 ": frame_index 1: has no colour but earlier frames had; expected colour on every frame or on none");
 }
 
+TEST(BopWriterTest, IntrinsicsForAnotherImageSizeAreAnError) {
+  const fs::path folder = ScratchDir("bop_writer_intrinsics_size");
+  BopSceneWriter writer(folder);
+  RgbdFrame frame = SyntheticFrame(2, 0.0, false);
+  frame.intrinsics = CameraIntrinsics::KinectV1();  // 640x480, for a smaller depth image
+  EXPECT_EQ(ErrorMessage([&] { writer.Write(frame); }),
+            folder.string() + ": frame_index 2: intrinsics: are for a 640x480 image; expected the depth size " +
+                std::to_string(frame.depth.width) + "x" + std::to_string(frame.depth.height));
+  EXPECT_EQ(writer.n_written(), 0U);
+}
+
 TEST(BopWriterTest, DestructorFinishesTheScene) {
   const fs::path folder = ScratchDir("bop_writer_destructor");
   {
