@@ -1,8 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Paths come from CMake, not the working directory (CONVENTIONS.md §14).
-set(TOUCHTRACK_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# Paths come from CMake, not the working directory (CONVENTIONS.md §14). Test fixtures
+# are written by the tests themselves, under the build tree (testing::ScratchDir).
 
 # touchtrack_add_test(<name> SOURCES... DEPS...): one GoogleTest program, its tests registered with CTest.
 function(touchtrack_add_test name)
@@ -11,7 +11,6 @@ function(touchtrack_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
-    TOUCHTRACK_TEST_DATA_DIR="${TOUCHTRACK_TEST_DATA_DIR}"
     TOUCHTRACK_DATA_DIR="${TOUCHTRACK_DATA_DIR}"
     TOUCHTRACK_SHARED_DATA_DIR="${TOUCHTRACK_SHARED_DATA_DIR}"
     TOUCHTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")

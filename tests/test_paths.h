@@ -8,7 +8,6 @@
 
 namespace touchtrack::testing {
 
-inline std::filesystem::path TestDataDir() { return TOUCHTRACK_TEST_DATA_DIR; }
 inline std::filesystem::path RepoDataDir() { return TOUCHTRACK_DATA_DIR; }
 inline std::filesystem::path SharedDataDir() { return TOUCHTRACK_SHARED_DATA_DIR; }
 

@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../../src/io/image_codec.h"  // private to io; the test writes its fixtures with it
+#include "io/image_codec.h"  // private to io (src/ is on this test's include path); fixtures are written with it
 #include "test_paths.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/core/pose.h"
