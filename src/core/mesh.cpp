@@ -1,8 +1,10 @@
 #include "touchtrack/core/mesh.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
+#include <unordered_map>
 
 namespace touchtrack {
 namespace {
@@ -62,6 +64,25 @@ float Diameter(const std::vector<Eigen::Vector3f>& points) {
   extreme.reserve(candidates.size());
   for (std::size_t i : candidates) extreme.push_back(points[i]);
   return ExactDiameter(extreme);
+}
+
+std::size_t ExactPositionHash::operator()(const Eigen::Vector3f& p) const {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the three coordinates' bits
+  for (int k = 0; k < 3; ++k) {
+    h ^= std::bit_cast<std::uint32_t>(p[k] + 0.0F);  // + 0 turns -0 into +0
+    h *= 1099511628211ULL;
+  }
+  return static_cast<std::size_t>(h);
+}
+
+std::vector<std::uint32_t> FirstIndexAtSamePosition(const std::vector<Eigen::Vector3f>& points) {
+  std::vector<std::uint32_t> first(points.size());
+  std::unordered_map<Eigen::Vector3f, std::uint32_t, ExactPositionHash> first_at;
+  first_at.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    first[i] = first_at.emplace(points[i], static_cast<std::uint32_t>(i)).first->second;
+  }
+  return first;
 }
 
 std::vector<Eigen::Vector3f> AreaWeightedVertexNormals(const Mesh& mesh) {

@@ -12,11 +12,9 @@
 //   refer to them.
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cassert>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -34,17 +32,6 @@ bool HasZeroArea(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen
   const float cross_norm = (b - a).cross(c - a).norm();
   return cross_norm <= kDegenerateRelativeHeight * longest_sq;
 }
-
-struct PositionHash {
-  std::size_t operator()(const Eigen::Vector3f& p) const {
-    std::uint64_t h = 1469598103934665603ULL;
-    for (int k = 0; k < 3; ++k) {
-      h ^= std::bit_cast<std::uint32_t>(p[k] + 0.0F);  // + 0 turns -0 into +0
-      h *= 1099511628211ULL;
-    }
-    return static_cast<std::size_t>(h);
-  }
-};
 
 // Union-find over vertex indices, for counting boundary loops.
 class DisjointSets {
@@ -73,19 +60,13 @@ MeshDiagnostics DiagnoseMesh(const Mesh& mesh) {
   // so each side keeps its own normal. Topology (edges, holes, duplicate faces) is taken
   // over these welded positions; a vertex is a duplicate only when its normal and colour
   // equal those of the earlier vertex at its position too.
-  std::vector<std::size_t> welded(n_vertices);
-  {
-    std::unordered_map<Eigen::Vector3f, std::size_t, PositionHash> first_at;
-    first_at.reserve(n_vertices);
-    for (std::size_t i = 0; i < n_vertices; ++i) {
-      const auto [it, inserted] = first_at.emplace(mesh.vertices[i] + Eigen::Vector3f::Zero(), i);
-      welded[i] = it->second;
-      if (inserted) continue;
-      const std::size_t first = it->second;
-      const bool same_normal = !mesh.HasNormals() || mesh.normals[i] == mesh.normals[first];
-      const bool same_colour = !mesh.HasColors() || mesh.colors[i] == mesh.colors[first];
-      if (same_normal && same_colour) ++out.n_duplicate_vertices;
-    }
+  const std::vector<std::uint32_t> welded = FirstIndexAtSamePosition(mesh.vertices);
+  for (std::size_t i = 0; i < n_vertices; ++i) {
+    const std::size_t first = welded[i];
+    if (first == i) continue;
+    const bool same_normal = !mesh.HasNormals() || mesh.normals[i] == mesh.normals[first];
+    const bool same_colour = !mesh.HasColors() || mesh.colors[i] == mesh.colors[first];
+    if (same_normal && same_colour) ++out.n_duplicate_vertices;
   }
   if (mesh.faces.empty()) return out;
 

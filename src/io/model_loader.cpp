@@ -23,7 +23,6 @@
 #include "touchtrack/io/model_loader.h"
 
 #include <algorithm>
-#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -31,7 +30,6 @@
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
@@ -50,20 +48,6 @@ constexpr float kPlausibleMaxWidthM = 3.0F;    // wider than this is warned abou
 constexpr float kPlausibleMinWidthM = 0.005F;  // smaller than this is warned about
 constexpr float kMetresPerMillimetre = 0.001F;
 constexpr Rgb8 kDefaultColor{128, 128, 128};
-
-struct PositionHash {
-  std::size_t operator()(const Eigen::Vector3f& p) const {
-    std::uint64_t h = 1469598103934665603ULL;
-    for (int k = 0; k < 3; ++k) {
-      h ^= std::bit_cast<std::uint32_t>(p[k] + 0.0F);  // -0 -> +0
-      h *= 1099511628211ULL;
-    }
-    return static_cast<std::size_t>(h);
-  }
-};
-struct PositionEqual {
-  bool operator()(const Eigen::Vector3f& a, const Eigen::Vector3f& b) const { return a == b; }
-};
 
 // "104" for 104.43, "0.912" for 0.91234: whole numbers from 10 up, else 3 significant digits.
 std::string NumberText(double value) {
@@ -132,33 +116,13 @@ void DropUnreferencedVertices(Mesh& mesh, std::vector<std::string>& warnings) {
 }
 
 std::size_t CountDistinctPositions(const std::vector<Eigen::Vector3f>& points) {
-  std::unordered_set<Eigen::Vector3f, PositionHash, PositionEqual> distinct;
+  std::unordered_set<Eigen::Vector3f, ExactPositionHash> distinct;
   distinct.reserve(points.size());
   for (const Eigen::Vector3f& p : points) {
-    distinct.insert(p + Eigen::Vector3f::Zero());
+    distinct.insert(p);
     if (distinct.size() >= 3) break;
   }
   return distinct.size();
-}
-
-// The mesh with vertices at the same position joined, to judge closedness of meshes whose
-// vertices are split at creases or texture seams.
-Mesh WeldedByPosition(const Mesh& mesh) {
-  Mesh welded;
-  std::unordered_map<Eigen::Vector3f, int, PositionHash, PositionEqual> index_of;
-  std::vector<int> remap(mesh.vertices.size());
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const auto [it, inserted] = index_of.emplace(mesh.vertices[i] + Eigen::Vector3f::Zero(),
-                                                 static_cast<int>(welded.vertices.size()));
-    if (inserted) welded.vertices.push_back(mesh.vertices[i]);
-    remap[i] = it->second;
-  }
-  welded.faces.reserve(mesh.faces.size());
-  for (const Eigen::Vector3i& face : mesh.faces) {
-    welded.faces.emplace_back(remap[static_cast<std::size_t>(face[0])], remap[static_cast<std::size_t>(face[1])],
-                              remap[static_cast<std::size_t>(face[2])]);
-  }
-  return welded;
 }
 
 double SignedVolume(const Mesh& mesh) {
@@ -222,7 +186,7 @@ void SettleWindingAndNormals(Mesh& mesh, const ModelLoadOptions& options, Loaded
   const bool has_file_normals = mesh.HasNormals();
   bool is_closed = false;
   if (mesh.HasFaces()) {
-    is_closed = DiagnoseMesh(WeldedByPosition(mesh)).n_boundary_edges == 0;
+    is_closed = DiagnoseMesh(mesh).n_boundary_edges == 0;  // over welded positions
     if (is_closed && SignedVolume(mesh) < 0.0) {
       FlipFaces(mesh);
       if (has_file_normals) {

@@ -26,17 +26,6 @@ struct StlTriangle {
   std::array<Eigen::Vector3f, 3> corners;
 };
 
-struct PositionHash {
-  std::size_t operator()(const Eigen::Vector3f& p) const {
-    std::uint64_t h = 1469598103934665603ULL;
-    for (int k = 0; k < 3; ++k) {
-      h ^= std::bit_cast<std::uint32_t>(p[k]);
-      h *= 1099511628211ULL;
-    }
-    return static_cast<std::size_t>(h);
-  }
-};
-
 template <typename T>
 T LoadLittleEndian(const char* p) {
   std::array<char, sizeof(T)> raw{};
@@ -51,7 +40,7 @@ T LoadLittleEndian(const char* p) {
 // left to LoadModel (area-weighted from the winding).
 void BuildMesh(const std::vector<StlTriangle>& triangles, ModelFileContents& out) {
   Mesh& mesh = out.mesh;
-  std::unordered_map<Eigen::Vector3f, int, PositionHash> index_of;
+  std::unordered_map<Eigen::Vector3f, int, ExactPositionHash> index_of;
   index_of.reserve(triangles.size());
   std::vector<Eigen::Vector3f> weighted_normals;
   std::size_t n_without_normal = 0;

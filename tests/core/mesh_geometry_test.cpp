@@ -47,5 +47,12 @@ TEST(MeshGeometryTest, AreaWeightedNormalsOfATetrahedronPointOutwards) {
   EXPECT_LT((normals[0] - Eigen::Vector3f(-1.0F, -1.0F, -1.0F).normalized()).norm(), 1e-6F);
 }
 
+TEST(MeshGeometryTest, FirstIndexAtSamePositionWeldsExactCopiesOnly) {
+  const std::vector<Eigen::Vector3f> points = {
+      {0.0F, 0.0F, 0.0F}, {1.0F, 0.0F, 0.0F}, {-0.0F, 0.0F, 0.0F}, {1.0F, 0.0F, 1e-7F}, {1.0F, 0.0F, 0.0F}};
+  const std::vector<std::uint32_t> first = FirstIndexAtSamePosition(points);
+  EXPECT_EQ(first, (std::vector<std::uint32_t>{0, 1, 0, 3, 1}));  // -0 is 0; 1e-7 apart is another point
+}
+
 }  // namespace
 }  // namespace touchtrack

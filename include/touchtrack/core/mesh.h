@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -38,6 +39,16 @@ struct AxisAlignedBox {
 // Largest distance between two points: exact up to 4096 points, else the exact diameter of
 // the points extreme along 1024 directions (within 0.1 % of the true value).
 [[nodiscard]] float Diameter(const std::vector<Eigen::Vector3f>& points);
+
+// Hash of an exact position, for unordered containers keyed by position (with ==, so -0 and
+// +0 are one position and hash alike).
+struct ExactPositionHash {
+  [[nodiscard]] std::size_t operator()(const Eigen::Vector3f& p) const;
+};
+
+// For each point, the index of the first point at exactly its position: the points a mesh
+// splits at creases (so that each side keeps its normal) map to one surface point.
+[[nodiscard]] std::vector<std::uint32_t> FirstIndexAtSamePosition(const std::vector<Eigen::Vector3f>& points);
 
 // Per-vertex normals as the area-weighted sum of the adjacent faces' normals, unit length;
 // a vertex on no face (or only on zero-area faces) gets a zero vector.
