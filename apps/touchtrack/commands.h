@@ -13,4 +13,7 @@ void AddParamsCommand(CLI::App& app);
 // `touchtrack generate SHAPE -o FILE`: a procedural model as PLY.
 void AddGenerateCommand(CLI::App& app);
 
+// `touchtrack simulate SCENARIO -o DIR`: a simulated sequence with ground truth (BOP).
+void AddSimulateCommand(CLI::App& app);
+
 }  // namespace touchtrack::app

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   touchtrack::app::AddInfoCommand(app);
   touchtrack::app::AddParamsCommand(app);
   touchtrack::app::AddGenerateCommand(app);
+  touchtrack::app::AddSimulateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -10,7 +10,12 @@
 #include "touchtrack/core/params.h"
 #include "touchtrack/scene/normal_estimation.h"
 #include "touchtrack/scene/unproject.h"
+#include "touchtrack/sim/hand_model.h"
+#include "touchtrack/sim/kinect_sensor.h"
+#include "touchtrack/sim/procedural_duck.h"
 #include "touchtrack/sim/procedural_mug.h"
+#include "touchtrack/sim/renderer.h"
+#include "touchtrack/sim/static_scene.h"
 
 namespace touchtrack::app {
 namespace {
@@ -24,6 +29,11 @@ std::vector<ParamInfo> AllParams() {
   append(DescribeParams<UnprojectParams>());
   append(DescribeParams<PcaNormalParams>());
   append(DescribeParams<MugParams>());
+  append(DescribeParams<DuckParams>());
+  append(DescribeParams<HandParams>());
+  append(DescribeParams<RenderParams>());
+  append(DescribeParams<KinectSensorParams>());
+  append(DescribeParams<StaticSceneParams>());
   return all;
 }
 

@@ -175,5 +175,46 @@ TEST(CliTest, TruncatedDepthImageIsOurOneLineOnly) {
   EXPECT_EQ(run.err, "touchtrack: " + png.string() + ": cannot decode the image (corrupt or truncated?)\n");
 }
 
+TEST(CliTest, SimulateWritesABopDatasetAndNeverOverwrites) {
+  const std::filesystem::path dataset = testing::ScratchDir("cli-simulate") / "static";
+  CommandRun run = RunTouchtrack("simulate static -o '" + dataset.string() + "' --ideal --set sim.static_scene.n_frames=3");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(std::filesystem::exists(dataset / "models" / "obj_000001.ply"));
+  EXPECT_TRUE(std::filesystem::exists(dataset / "models" / "models_info.json"));
+  run = RunTouchtrack("info '" + dataset.string() + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("frames      3 (ids 0–2)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("truth       object poses, obj_id 1"), std::string::npos) << run.out;
+  // A second run into the same folder is refused, and what was written stays.
+  run = RunTouchtrack("simulate static -o '" + dataset.string() + "'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "touchtrack: " + dataset.string() +
+                         ": exists and is not empty; expected a new or empty folder (nothing is overwritten)\n");
+  EXPECT_TRUE(std::filesystem::exists(dataset / "test" / "000001" / "depth" / "000002.png"));
+}
+
+TEST(CliTest, SimulateIsDeterministicInItsSeed) {
+  const std::filesystem::path dir = testing::ScratchDir("cli-simulate-seed");
+  const auto depth_bytes = [&](const std::string& name, int seed) {
+    const std::filesystem::path dataset = dir / name;
+    const CommandRun run = RunTouchtrack("simulate static -o '" + dataset.string() + "' --seed " +
+                                         std::to_string(seed) + " --set sim.static_scene.n_frames=1");
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    return ReadFile(dataset / "test" / "000001" / "depth" / "000000.png");
+  };
+  const std::string a = depth_bytes("a", 7);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, depth_bytes("b", 7)) << "same seed, same bytes";
+  EXPECT_NE(a, depth_bytes("c", 8)) << "another seed, other noise";
+}
+
+TEST(CliTest, SimulateRejectsSettingsOfUnknownStages) {
+  const std::filesystem::path dataset = testing::ScratchDir("cli-simulate-bad") / "x";
+  const CommandRun run = RunTouchtrack("simulate static -o '" + dataset.string() + "' --set sim.bogus.size=1");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "touchtrack: --set: 'sim.bogus.size' names no stage of this command; expected stage.name with "
+                     "a stage of sim.static_scene, sim.render, sim.kinect\n");
+}
+
 }  // namespace
 }  // namespace touchtrack

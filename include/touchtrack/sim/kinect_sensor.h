@@ -55,7 +55,7 @@ struct KinectSensorParams {
   // Colour: Gaussian noise per channel, and a global gain (lighting change) per frame.
   bool color_noise = true;
   float color_sigma = 3.0F;       // in 0–255 units
-  bool lighting_change = false;   // when on, the gain follows a slow random walk over frames
+  bool lighting_change = false;   // when on, the gain varies smoothly over frames (LightingGain)
   float lighting_gain_sigma = 0.1F;
 
   float depth_unit_m = 0.001F;  // the output's uint16 unit (Kinect drivers report mm)
@@ -69,13 +69,28 @@ struct KinectSensorParams {
 // Applies the sensor model to `camera_view`. `projector_view` is the same scene rendered
 // from the projector (the camera moved by +baseline_m along x, same intrinsics), used for
 // the IR shadow; it may be null when ir_shadow is off. Deterministic in (params.seed,
-// frame_index).
+// frame_index). Throws Error when a view's size does not match the intrinsics, or when
+// ir_shadow is on and projector_view is null or of another size.
 [[nodiscard]] RgbdFrame SimulateKinect(const RenderedView& camera_view, const RenderedView* projector_view,
                                        const CameraIntrinsics& intrinsics, std::int64_t frame_index,
                                        double timestamp_s, const KinectSensorParams& params);
 
-// The pose of the projector's view relative to the camera: projector_T_camera.
+// The same, into `frame`, reusing its buffers (the frame loop's form: no allocation after
+// the first call at a size). Scratch buffers are kept per thread across calls; the output
+// depends only on the arguments.
+void SimulateKinectInto(const RenderedView& camera_view, const RenderedView* projector_view,
+                        const CameraIntrinsics& intrinsics, std::int64_t frame_index, double timestamp_s,
+                        const KinectSensorParams& params, RgbdFrame& frame);
+
+// The pose of the projector's view relative to the camera: projector_T_camera, a pure
+// translation by (−baseline_m, 0, 0) (the projector sits at +baseline_m along the camera's x).
 [[nodiscard]] Pose ProjectorFromCamera(const KinectSensorParams& params);
+
+// The colour gain of frame `frame_index`: 1 when lighting_change is off, else
+// 1 + lighting_gain_sigma × (sin(2π f / 150 + φ1) + sin(2π f / 41 + φ2)) clamped to
+// [0.3, 2], with phases φ1, φ2 drawn from the seed only (so the gain is smooth in f; the
+// two sines have unit variance together over the frames).
+[[nodiscard]] float LightingGain(const KinectSensorParams& params, std::int64_t frame_index);
 
 template <class Visitor>
 void KinectSensorParams::VisitFields(Visitor& v) {
