@@ -1,4 +1,4 @@
-add_executable(touchtrack main.cpp info_command.cpp params_command.cpp color_option.cpp generate_command.cpp simulate_command.cpp)
+add_executable(touchtrack main.cpp info_command.cpp params_command.cpp color_option.cpp generate_command.cpp simulate_command.cpp preview.cpp)
 target_link_libraries(touchtrack PRIVATE touchtrack::io touchtrack::sim touchtrack::scene touchtrack::core CLI11::CLI11)
 target_include_directories(touchtrack PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_compile_definitions(touchtrack PRIVATE TOUCHTRACK_DATA_DIR="${TOUCHTRACK_DATA_DIR}")

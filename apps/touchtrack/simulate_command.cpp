@@ -1,5 +1,6 @@
 // `touchtrack simulate <scenario> -o DIR`: a simulated Kinect v1 sequence with ground truth,
 // written as a BOP dataset: DIR/models/ (the object, mm) and DIR/test/000001/ (the scene).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,9 +13,11 @@
 #include "touchtrack/commands.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/bop_models.h"
+#include "touchtrack/io/image_file.h"
 #include "touchtrack/io/model_loader.h"
 #include "touchtrack/io/sequence.h"
 #include "touchtrack/param_settings.h"
+#include "touchtrack/preview.h"
 #include "touchtrack/sim/frame_simulator.h"
 #include "touchtrack/sim/procedural_mug.h"
 #include "touchtrack/sim/static_scene.h"
@@ -50,6 +53,7 @@ void AddSimulateCommand(CLI::App& app) {
     bool ideal = false;
     std::optional<std::uint64_t> seed;
     std::vector<std::string> settings;
+    std::string preview;
   };
   auto options = std::make_shared<Options>();
   CLI::App* simulate = app.add_subcommand("simulate", "Simulate a Kinect v1 sequence with ground truth (BOP format)");
@@ -60,6 +64,8 @@ void AddSimulateCommand(CLI::App& app) {
   simulate->add_option("--seed", options->seed, "seed of the sensor noise (sim.kinect.seed)");
   simulate->add_option("--set", options->settings,
                        "stage.name=value for sim.static_scene, sim.render or sim.kinect (see touchtrack params sim)");
+  simulate->add_option("--preview", options->preview,
+                       "a PNG contact sheet of the first, middle and last frames (colour | false-colour depth)");
   simulate->callback([options] {
     if (options->scenario != "static") {
       throw Error("simulate: '" + options->scenario + "' is not a scenario; expected static");
@@ -83,16 +89,34 @@ void AddSimulateCommand(CLI::App& app) {
     FrameSimulator simulator(CameraIntrinsics::KinectV1(), render, sensor);
     const SceneObject object{&model, scene.camera_T_model, Rgb8{128, 128, 128}, kObjectId};
 
+    const int n_frames = scene_params.n_frames;
+    const auto in_preview = [n_frames](int index) { return index == 0 || index == n_frames / 2 || index == n_frames - 1; };
+    std::vector<RgbdFrame> preview_frames;
     const auto start = std::chrono::steady_clock::now();
-    for (int index = 0; index < scene_params.n_frames; ++index) {
+    for (int index = 0; index < n_frames; ++index) {
       const double t_s = static_cast<double>(index) / static_cast<double>(scene_params.rate_hz);
-      const RgbdFrame frame = simulator.Simulate({object}, {scene.table}, index, t_s);
+      RgbdFrame frame = simulator.Simulate({object}, {scene.table}, index, t_s);
       writer.Write(frame, {GroundTruthPose{kObjectId, scene.camera_T_model}});
+      if (!options->preview.empty() && in_preview(index)) preview_frames.push_back(std::move(frame));
     }
     writer.Finish();
+    if (!options->preview.empty()) {
+      // The colour ramp spans the depth the first frame holds.
+      std::uint16_t lowest = 0xFFFF;
+      std::uint16_t highest = 0;
+      for (std::uint16_t raw : preview_frames.front().depth.pixels) {
+        if (raw == 0) continue;
+        lowest = std::min(lowest, raw);
+        highest = std::max(highest, raw);
+      }
+      const float unit_m = preview_frames.front().depth_unit_m;
+      SaveColorPng(options->preview, ContactSheet(preview_frames, static_cast<float>(lowest) * unit_m,
+                                                  static_cast<float>(highest) * unit_m));
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("wrote %d frames of 'static' to %s (models/, test/000001/), %.1f ms a frame with writing\n",
                 scene_params.n_frames, output.string().c_str(), 1000.0 * seconds / scene_params.n_frames);
+    if (!options->preview.empty()) std::printf("wrote the preview %s\n", options->preview.c_str());
   });
 }
 

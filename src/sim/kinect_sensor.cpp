@@ -298,8 +298,8 @@ void Bleed(const float* depth_m, int width, int height, int radius_px, float min
   }
 }
 
-// Whether the projector sees p_camera (depth z at pixel (x, y)): its nearest projector
-// pixel, or one of that pixel's 8 neighbours, must show nothing, or a depth no nearer than
+// Whether the projector sees p_camera (depth z at pixel (x, y)): outside the projector
+// view, yes (see below); inside, its nearest projector pixel, or one of that pixel's 8 neighbours, must show nothing, or a depth no nearer than
 // the point by more than 1 % of its depth + 2 mm. Accepting any of the 3×3 avoids speckle
 // where the projected point falls between projector pixels on a slanted surface or at a
 // silhouette, at the cost of shadows 1 px narrower on each side.
@@ -313,8 +313,12 @@ bool LitByProjector(const Eigen::Vector3f& p_camera, const Pose& projector_T_cam
   const float v = intrinsics.fy_px * p_projector.y() * inv_z + intrinsics.cy_px;
   const int width = projector_view.width_px;
   const int height = projector_view.height_px;
+  // Outside the projector view there is nothing to test against. The real projector's
+  // pattern spans a wider field than the IR camera's (a Kinect v1 loses only a few columns
+  // at its left edge, not the fx·b/z ≈ 40 px that an equal field of view would cost), so
+  // such points count as lit; only occluders inside the view cast shadows.
   if (!(u > -0.5F && v > -0.5F && u < static_cast<float>(width) - 0.5F && v < static_cast<float>(height) - 0.5F)) {
-    return false;
+    return true;
   }
   // u + 0.5 > 0, so truncation is the floor: the nearest pixel.
   const int iu = std::min(static_cast<int>(u + 0.5F), width - 1);

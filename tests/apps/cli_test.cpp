@@ -216,5 +216,25 @@ TEST(CliTest, SimulateRejectsSettingsOfUnknownStages) {
                      "a stage of sim.static_scene, sim.render, sim.kinect\n");
 }
 
+TEST(CliTest, SimulatePreviewIsAContactSheetPng) {
+  const std::filesystem::path dir = testing::ScratchDir("cli-simulate-preview");
+  const std::filesystem::path sheet = dir / "sheet.png";
+  const CommandRun run = RunTouchtrack("simulate static -o '" + (dir / "data").string() + "' --preview '" +
+                                       sheet.string() + "' --set sim.static_scene.n_frames=4");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string png = ReadFile(sheet);
+  ASSERT_GE(png.size(), 24U);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // IHDR: three rows (first, middle, last frame) of two half-size cells: 640 × 720.
+  const auto big_endian = [&](std::size_t at) {
+    return (static_cast<unsigned>(static_cast<unsigned char>(png[at])) << 24U) |
+           (static_cast<unsigned>(static_cast<unsigned char>(png[at + 1])) << 16U) |
+           (static_cast<unsigned>(static_cast<unsigned char>(png[at + 2])) << 8U) |
+           static_cast<unsigned>(static_cast<unsigned char>(png[at + 3]));
+  };
+  EXPECT_EQ(big_endian(16), 640U);
+  EXPECT_EQ(big_endian(20), 720U);
+}
+
 }  // namespace
 }  // namespace touchtrack

@@ -283,8 +283,7 @@ TEST(KinectSensorTest, IrShadowFallsOnTheBackgroundAwayFromTheProjector) {
     } else if (u < left_edge_u && u > left_edge_u - shadow_px + 1.5F) {
       EXPECT_EQ(d, 0) << "x = " << x << " should be in the shadow";
       ++n_left_shadow;
-    } else if ((u < left_edge_u - shadow_px - 1.5F && u > shadow_px + 0.5F) || u > right_edge_u) {
-      // (the leftmost shadow_px columns of the wall are outside the projector's image)
+    } else if (u < left_edge_u - shadow_px - 1.5F || u > right_edge_u) {
       EXPECT_EQ(d, 2000) << "x = " << x << " should be lit";
     }
   }
@@ -305,22 +304,16 @@ TEST(KinectSensorTest, IrShadowFallsOnTheBackgroundAwayFromTheProjector) {
   }
 }
 
-TEST(KinectSensorTest, IrShadowDropsWhatTheProjectorCannotReach) {
+TEST(KinectSensorTest, IrShadowNeedsAnOccluderNotTheEdgeOfTheProjectorsView) {
   KinectSensorParams params = KinectSensorParams::Ideal();
   params.ir_shadow = true;
-  // A wall at 1 m; its view from the projector is the same. Outside the projector's image
-  // nothing is lit.
+  // A plain wall at 1 m. The projector would see the point of pixel u at u − fx b / z =
+  // u − 39.4, so the leftmost 39 columns fall outside its rendered view; its real pattern
+  // is wider than the camera's field, so they keep their depth: nothing occludes them.
   const RenderedView camera_view = FrontoParallel(kKinect, 1.0F);
   const RenderedView projector_view = FrontoParallel(kKinect, 1.0F);
   const RgbdFrame frame = SimulateKinect(camera_view, &projector_view, kKinect, 0, 0.0, params);
-  // The projector sees the point of pixel u at u − fx b / z = u − 39.4, so the leftmost 39
-  // columns (u < 38.9) fall outside its image.
-  for (int y = 0; y < kKinect.height_px; y += 40) {
-    EXPECT_EQ(frame.depth.at(0, y), 0);
-    EXPECT_EQ(frame.depth.at(38, y), 0);
-    EXPECT_NE(frame.depth.at(41, y), 0);
-    EXPECT_NE(frame.depth.at(kKinect.width_px - 1, y), 0);
-  }
+  for (std::size_t i = 0; i < frame.depth.size(); ++i) ASSERT_EQ(frame.depth.pixels[i], 1000) << "pixel " << i;
 }
 
 TEST(KinectSensorTest, ProjectorSitsAtPlusBaselineAlongX) {
