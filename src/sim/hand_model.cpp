@@ -8,12 +8,12 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "sim/shape_checks.h"
 #include "touchtrack/core/error.h"
 
 namespace touchtrack {
@@ -22,28 +22,9 @@ namespace {
 constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kReferenceFingerLength_m = 0.080F;  // the curled fingers and thumb are scaled from this
 
-std::string Text(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-void Check(bool ok, const std::string& what) {
-  if (!ok) {
-    std::string message(HandParams::kStage);
-    message += ": ";
-    message += what;
-    throw Error(message);
-  }
-}
-
-void CheckPositive(float value, const char* name) {
-  std::string what = name;
-  what += " is ";
-  what += Text(value);
-  what += "; expected a positive length";
-  Check(std::isfinite(value) && value > 0.0F, what);
-}
+std::string Text(double value) { return sim_detail::NumberText(value); }
+void Check(bool ok, const std::string& what) { sim_detail::Require(ok, HandParams::kStage, what); }
+void CheckPositive(float value, const char* name) { sim_detail::RequirePositiveLength(value, HandParams::kStage, name); }
 
 void CheckParams(const HandParams& params) {
   CheckPositive(params.finger_radius_m, "finger_radius_m");

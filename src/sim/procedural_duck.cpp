@@ -9,12 +9,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "sim/shape_checks.h"
 #include "touchtrack/core/error.h"
 
 namespace touchtrack {
@@ -74,28 +74,9 @@ struct DuckShape {
   }
 };
 
-std::string Text(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-void Check(bool ok, const std::string& what) {
-  if (!ok) {
-    std::string message(DuckParams::kStage);
-    message += ": ";
-    message += what;
-    throw Error(message);
-  }
-}
-
-void CheckPositive(float value, const char* name) {
-  std::string what = name;
-  what += " is ";
-  what += Text(value);
-  what += "; expected a positive length";
-  Check(std::isfinite(value) && value > 0.0F, what);
-}
+std::string Text(double value) { return sim_detail::NumberText(value); }
+void Check(bool ok, const std::string& what) { sim_detail::Require(ok, DuckParams::kStage, what); }
+void CheckPositive(float value, const char* name) { sim_detail::RequirePositiveLength(value, DuckParams::kStage, name); }
 
 Rgb8 ColorOf(int r, int g, int b) {
   return {static_cast<std::uint8_t>(std::clamp(r, 0, 255)), static_cast<std::uint8_t>(std::clamp(g, 0, 255)),

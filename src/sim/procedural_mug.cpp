@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "sim/shape_checks.h"
 #include "touchtrack/core/error.h"
 
 namespace touchtrack {
@@ -188,15 +188,8 @@ void AddHandle(MeshBuilder& builder, const MugParams& params, float x0_m, float 
   }
 }
 
-std::string Text(float value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-void Check(bool ok, const std::string& what) {
-  if (!ok) throw Error(std::string(MugParams::kStage) + ": " + what);
-}
+std::string Text(float value) { return sim_detail::NumberText(value); }
+void Check(bool ok, const std::string& what) { sim_detail::Require(ok, MugParams::kStage, what); }
 
 }  // namespace
 
