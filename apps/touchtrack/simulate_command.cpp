@@ -19,6 +19,7 @@
 #include "touchtrack/param_settings.h"
 #include "touchtrack/preview.h"
 #include "touchtrack/sim/frame_simulator.h"
+#include "touchtrack/sim/procedural_duck.h"
 #include "touchtrack/sim/procedural_mug.h"
 #include "touchtrack/sim/static_scene.h"
 
@@ -36,9 +37,10 @@ void RequireNewOrEmptyFolder(const std::filesystem::path& folder) {
 
 Mesh LoadObject(const std::string& object) {
   if (object == "mug") return MakeMug();
+  if (object == "duck") return MakeDuck();
   const std::filesystem::path path(object);
   if (!std::filesystem::exists(path)) {
-    throw Error("--object: '" + object + "' is neither a built-in object (mug) nor an existing model file");
+    throw Error("--object: '" + object + "' is neither a built-in object (mug, duck) nor an existing model file");
   }
   return LoadModel(path).mesh;
 }
@@ -59,7 +61,7 @@ void AddSimulateCommand(CLI::App& app) {
   CLI::App* simulate = app.add_subcommand("simulate", "Simulate a Kinect v1 sequence with ground truth (BOP format)");
   simulate->add_option("SCENARIO", options->scenario, "the scenario: static (an object still on a table)")->required();
   simulate->add_option("-o,--output", options->output, "the dataset folder to create (must be new or empty)")->required();
-  simulate->add_option("--object", options->object, "mug (built in) or a model file")->default_str("mug");
+  simulate->add_option("--object", options->object, "mug or duck (built in), or a model file")->default_str("mug");
   simulate->add_flag("--ideal", options->ideal, "an ideal sensor: every effect of the sensor model off");
   simulate->add_option("--seed", options->seed, "seed of the sensor noise (sim.kinect.seed)");
   simulate->add_option("--set", options->settings,

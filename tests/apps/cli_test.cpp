@@ -236,5 +236,20 @@ TEST(CliTest, SimulatePreviewIsAContactSheetPng) {
   EXPECT_EQ(big_endian(20), 720U);
 }
 
+TEST(CliTest, GenerateAndSimulateTheDuck) {
+  const std::filesystem::path dir = testing::ScratchDir("cli-duck");
+  CommandRun run = RunTouchtrack("generate duck -o '" + (dir / "duck.ply").string() + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  run = RunTouchtrack("info '" + (dir / "duck.ply").string() + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("problems    none found"), std::string::npos) << run.out;
+  run = RunTouchtrack("simulate static --object duck -o '" + (dir / "data").string() +
+                      "' --set sim.static_scene.n_frames=1");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  run = RunTouchtrack("generate teapot -o '" + (dir / "t.ply").string() + "'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "touchtrack: generate: 'teapot' is not a shape; expected mug or duck\n");
+}
+
 }  // namespace
 }  // namespace touchtrack
