@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "closed_surface.h"
+
 #include "touchtrack/core/error.h"
 
 namespace touchtrack {
@@ -24,25 +26,9 @@ const Mesh& DefaultDuck() {
   return duck;
 }
 
-// Vertex ids after welding equal positions.
-std::vector<int> WeldedIds(const Mesh& mesh) {
-  std::map<std::array<float, 3>, int> id_of;
-  std::vector<int> ids;
-  ids.reserve(mesh.vertices.size());
-  for (const Eigen::Vector3f& p : mesh.vertices) {
-    const auto [it, inserted] = id_of.emplace(std::array<float, 3>{p.x(), p.y(), p.z()}, static_cast<int>(id_of.size()));
-    ids.push_back(it->second);
-  }
-  return ids;
-}
-
 Eigen::Vector3d Vertex(const Mesh& mesh, int i) { return mesh.vertices[static_cast<std::size_t>(i)].cast<double>(); }
 
-double SignedVolume(const Mesh& mesh) {
-  double volume = 0.0;
-  for (const Eigen::Vector3i& f : mesh.faces) volume += Vertex(mesh, f[0]).dot(Vertex(mesh, f[1]).cross(Vertex(mesh, f[2]))) / 6.0;
-  return volume;
-}
+using testing::SignedVolume;  // closed_surface.h: the tests' own oracle
 
 // Centroid of the enclosed solid (signed tetrahedra from the origin).
 Eigen::Vector3d SolidCentroid(const Mesh& mesh) {
@@ -62,27 +48,11 @@ Eigen::Vector3d SolidCentroid(const Mesh& mesh) {
 TEST(ProceduralDuckTest, EveryEdgeHasExactlyTwoOppositelyWoundFacesAfterWelding) {
   const Mesh& duck = DefaultDuck();
   ASSERT_TRUE(duck.HasFaces());
-  const std::vector<int> ids = WeldedIds(duck);
-  std::map<std::pair<int, int>, int> directed;
-  for (const Eigen::Vector3i& f : duck.faces) {
-    for (int e = 0; e < 3; ++e) {
-      const int from = ids[static_cast<std::size_t>(f[e])];
-      const int to = ids[static_cast<std::size_t>(f[(e + 1) % 3])];
-      ASSERT_NE(from, to) << "degenerate face";
-      ++directed[{from, to}];
-    }
-  }
-  int n_bad = 0;
-  for (const auto& [edge, count] : directed) {
-    const auto reverse = directed.find({edge.second, edge.first});
-    const int n_reverse = reverse == directed.end() ? 0 : reverse->second;
-    if (count != 1 || n_reverse != 1) ++n_bad;
-  }
-  EXPECT_EQ(n_bad, 0) << "edges not used exactly once in each direction";
+  const testing::WeldedEdges edges = testing::CountWeldedEdges(duck);
+  EXPECT_EQ(edges.n_degenerate_faces, 0);
+  EXPECT_EQ(edges.n_not_once_each_way, 0) << "edges not used exactly once in each direction";
   // One sphere topology: V - E + F = 2.
-  const auto n_vertices = static_cast<long>(std::set<int>(ids.begin(), ids.end()).size());
-  const auto n_edges = static_cast<long>(directed.size() / 2);
-  EXPECT_EQ(n_vertices - n_edges + static_cast<long>(duck.n_faces()), 2);
+  EXPECT_EQ(static_cast<long>(edges.n_vertices) - static_cast<long>(edges.n_edges()) + static_cast<long>(duck.n_faces()), 2);
 }
 
 TEST(ProceduralDuckTest, SignedVolumeIsPositiveAndBetweenTheBodyAndTheBoundingBox) {

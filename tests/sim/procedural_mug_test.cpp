@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "closed_surface.h"
+
 #include "touchtrack/core/error.h"
 
 namespace touchtrack {
@@ -16,28 +18,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Vertex ids after welding equal positions (crease duplicates share a position exactly).
-std::vector<int> WeldedIds(const Mesh& mesh) {
-  std::map<std::array<float, 3>, int> id_of;
-  std::vector<int> ids;
-  ids.reserve(mesh.vertices.size());
-  for (const Eigen::Vector3f& p : mesh.vertices) {
-    const auto [it, inserted] = id_of.emplace(std::array<float, 3>{p.x(), p.y(), p.z()}, static_cast<int>(id_of.size()));
-    ids.push_back(it->second);
-  }
-  return ids;
-}
-
-double SignedVolume(const Mesh& mesh) {
-  double volume = 0.0;
-  for (const Eigen::Vector3i& f : mesh.faces) {
-    const Eigen::Vector3d a = mesh.vertices[static_cast<std::size_t>(f[0])].cast<double>();
-    const Eigen::Vector3d b = mesh.vertices[static_cast<std::size_t>(f[1])].cast<double>();
-    const Eigen::Vector3d c = mesh.vertices[static_cast<std::size_t>(f[2])].cast<double>();
-    volume += a.dot(b.cross(c)) / 6.0;
-  }
-  return volume;
-}
+using testing::SignedVolume;  // closed_surface.h: the tests' own oracle
 
 // Arc length of the half ellipse (a cos t, b sin t), t in [-pi/2, pi/2] (midpoint rule).
 double HalfEllipseLength(double a, double b) {
@@ -53,25 +34,10 @@ double HalfEllipseLength(double a, double b) {
 TEST(ProceduralMugTest, EveryEdgeHasExactlyTwoFacesOnceCreasesAreWelded) {
   const Mesh mug = MakeMug();
   ASSERT_TRUE(mug.HasFaces());
-  const std::vector<int> ids = WeldedIds(mug);
-  // Directed edges: in a closed, consistently wound surface each undirected edge appears
-  // once in each direction.
-  std::map<std::pair<int, int>, int> directed;
-  for (const Eigen::Vector3i& f : mug.faces) {
-    for (int e = 0; e < 3; ++e) {
-      const int from = ids[static_cast<std::size_t>(f[e])];
-      const int to = ids[static_cast<std::size_t>(f[(e + 1) % 3])];
-      ASSERT_NE(from, to) << "degenerate face";
-      ++directed[{from, to}];
-    }
-  }
-  int n_bad = 0;
-  for (const auto& [edge, count] : directed) {
-    const auto reverse = directed.find({edge.second, edge.first});
-    const int n_reverse = reverse == directed.end() ? 0 : reverse->second;
-    if (count != 1 || n_reverse != 1) ++n_bad;
-  }
-  EXPECT_EQ(n_bad, 0) << "edges not used exactly once in each direction";
+  const testing::WeldedEdges edges = testing::CountWeldedEdges(mug);
+  EXPECT_EQ(edges.n_degenerate_faces, 0);
+  EXPECT_EQ(edges.n_not_once_each_way, 0) << "edges not used exactly once in each direction";
+  EXPECT_GT(edges.n_edges(), 0U);
 }
 
 TEST(ProceduralMugTest, SignedVolumeMatchesTheShellPlusTheHandle) {
