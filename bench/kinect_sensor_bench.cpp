@@ -17,14 +17,7 @@ namespace {
 // The view from a camera at (origin_x_m, 0, 0), pitched 30° down, of a floor 0.9 m below it
 // and the camera-facing front of a box (0.3 m × 0.3 m at 1.1 m depth, standing on the floor).
 RenderedView FloorAndBox(const CameraIntrinsics& intrinsics, float origin_x_m) {
-  RenderedView view;
-  view.width_px = intrinsics.width_px;
-  view.height_px = intrinsics.height_px;
-  const auto n_pixels = static_cast<std::size_t>(view.width_px) * static_cast<std::size_t>(view.height_px);
-  view.depth_m.assign(n_pixels, 0.0F);
-  view.normals_camera.assign(n_pixels, Eigen::Vector3f::Zero());
-  view.labels.assign(n_pixels, -1);
-  view.color = ColorImage(view.width_px, view.height_px);
+  RenderedView view = RenderedView::Empty(intrinsics.width_px, intrinsics.height_px);
   const float pitch_rad = 30.0F * 3.14159265F / 180.0F;
   const Eigen::Vector3f up_camera(0.0F, -std::cos(pitch_rad), -std::sin(pitch_rad));
   const float floor_offset_m = -0.9F;  // up · p on the floor

@@ -19,14 +19,7 @@ namespace {
 // A view of one plane n · p = n · p0, analytic per pixel (normals facing the camera).
 RenderedView PlaneView(const CameraIntrinsics& intrinsics, const Eigen::Vector3f& n_camera, const Eigen::Vector3f& p0,
                        Rgb8 color = {100, 120, 140}) {
-  RenderedView view;
-  view.width_px = intrinsics.width_px;
-  view.height_px = intrinsics.height_px;
-  const auto n_pixels = static_cast<std::size_t>(view.width_px) * static_cast<std::size_t>(view.height_px);
-  view.depth_m.assign(n_pixels, 0.0F);
-  view.normals_camera.assign(n_pixels, Eigen::Vector3f::Zero());
-  view.labels.assign(n_pixels, -1);
-  view.color = ColorImage(view.width_px, view.height_px);
+  RenderedView view = RenderedView::Empty(intrinsics.width_px, intrinsics.height_px);
   const float offset = n_camera.dot(p0);
   for (int y = 0; y < view.height_px; ++y) {
     for (int x = 0; x < view.width_px; ++x) {

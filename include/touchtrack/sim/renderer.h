@@ -67,6 +67,19 @@ struct RenderedView {
   std::vector<std::int32_t> labels;             // SceneObject::label or GroundPlane::label; -1 where nothing
   ColorImage color;                             // shaded albedo, no noise; black where nothing
 
+  // A view of the given size where nothing is hit (depth 0, zero normals, label -1, black).
+  [[nodiscard]] static RenderedView Empty(int width, int height) {
+    RenderedView view;
+    view.width_px = width;
+    view.height_px = height;
+    const std::size_t n_pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+    view.depth_m.assign(n_pixels, 0.0F);
+    view.normals_camera.assign(n_pixels, Eigen::Vector3f::Zero());
+    view.labels.assign(n_pixels, -1);
+    view.color = ColorImage(width, height);
+    return view;
+  }
+
   [[nodiscard]] std::size_t Index(int x, int y) const {
     return static_cast<std::size_t>(y) * static_cast<std::size_t>(width_px) + static_cast<std::size_t>(x);
   }
