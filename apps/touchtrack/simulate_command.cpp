@@ -4,21 +4,21 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "touchtrack/commands.h"
 #include "touchtrack/core/error.h"
-#include "touchtrack/io/bop_models.h"
 #include "touchtrack/io/image_file.h"
 #include "touchtrack/io/model_loader.h"
-#include "touchtrack/io/sequence.h"
 #include "touchtrack/param_settings.h"
 #include "touchtrack/preview.h"
-#include "touchtrack/sim/frame_simulator.h"
+#include "touchtrack/sim/scenario.h"
 #include "touchtrack/sim/procedural_duck.h"
 #include "touchtrack/sim/procedural_mug.h"
 #include "touchtrack/sim/static_scene.h"
@@ -35,73 +35,111 @@ void RequireNewOrEmptyFolder(const std::filesystem::path& folder) {
   }
 }
 
-Mesh LoadObject(const std::string& object) {
-  if (object == "mug") return MakeMug();
-  if (object == "duck") return MakeDuck();
+ScenarioModel LoadObject(const std::string& object, int obj_id) {
+  if (object == "mug") return {obj_id, "mug", MakeMug()};
+  if (object == "duck") return {obj_id, "duck", MakeDuck()};
   const std::filesystem::path path(object);
   if (!std::filesystem::exists(path)) {
     throw Error("--object: '" + object + "' is neither a built-in object (mug, duck) nor an existing model file");
   }
-  return LoadModel(path).mesh;
+  return {obj_id, path.stem().string(), LoadModel(path).mesh};
+}
+
+// The scenario's objects, obj_id 1, 2, … in the order given; `defaults` when none is given.
+std::vector<ScenarioModel> LoadObjects(const std::vector<std::string>& objects, const std::vector<std::string>& defaults) {
+  std::vector<ScenarioModel> models;
+  for (const std::string& object : objects.empty() ? defaults : objects) {
+    models.push_back(LoadObject(object, static_cast<int>(models.size()) + 1));
+  }
+  return models;
+}
+
+struct SimulateOptions {
+  std::string scenario;
+  std::string output;
+  std::vector<std::string> objects;
+  bool ideal = false;
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> settings;
+  std::string preview;
+};
+
+// One entry per scenario: its name, a line of help, and how to build it from the options
+// (its own parameter stage and the renderer's and sensor's take --set).
+struct ScenarioEntry {
+  std::string_view name;
+  std::string_view help;
+  std::function<std::unique_ptr<Scenario>(const SimulateOptions&, RenderParams&, KinectSensorParams&)> build;
+};
+
+const std::vector<ScenarioEntry>& Scenarios() {
+  static const std::vector<ScenarioEntry> scenarios = {
+      {"static", "one object still on a table",
+       [](const SimulateOptions& o, RenderParams& render, KinectSensorParams& sensor) {
+         StaticSceneParams params;
+         ApplyStageSettings(o.settings, "--set", params, render, sensor);
+         std::vector<ScenarioModel> models = LoadObjects(o.objects, {"mug"});
+         if (models.size() != 1) throw Error("simulate static: takes one --object, not " + std::to_string(models.size()));
+         return MakeStaticScenario(std::move(models.front()), params);
+       }},
+  };
+  return scenarios;
+}
+
+std::string ScenarioNames() {
+  std::string names;
+  for (const ScenarioEntry& entry : Scenarios()) {
+    if (!names.empty()) names += ", ";
+    names += entry.name;
+  }
+  return names;
 }
 
 }  // namespace
 
 void AddSimulateCommand(CLI::App& app) {
-  struct Options {
-    std::string scenario;
-    std::string output;
-    std::string object = "mug";
-    bool ideal = false;
-    std::optional<std::uint64_t> seed;
-    std::vector<std::string> settings;
-    std::string preview;
-  };
-  auto options = std::make_shared<Options>();
+  auto options = std::make_shared<SimulateOptions>();
+  std::string scenario_help = "the scenario:";
+  for (const ScenarioEntry& entry : Scenarios()) {
+    scenario_help += "\n  ";
+    scenario_help += entry.name;
+    scenario_help += ": ";
+    scenario_help += entry.help;
+  }
   CLI::App* simulate = app.add_subcommand("simulate", "Simulate a Kinect v1 sequence with ground truth (BOP format)");
-  simulate->add_option("SCENARIO", options->scenario, "the scenario: static (an object still on a table)")->required();
+  simulate->add_option("SCENARIO", options->scenario, scenario_help)->required();
   simulate->add_option("-o,--output", options->output, "the dataset folder to create (must be new or empty)")->required();
-  simulate->add_option("--object", options->object, "mug or duck (built in), or a model file")->default_str("mug");
+  simulate->add_option("--object", options->objects,
+                       "mug or duck (built in), or a model file; repeat for several (default: the scenario's)");
   simulate->add_flag("--ideal", options->ideal, "an ideal sensor: every effect of the sensor model off");
   simulate->add_option("--seed", options->seed, "seed of the sensor noise (sim.kinect.seed)");
   simulate->add_option("--set", options->settings,
-                       "stage.name=value for sim.static_scene, sim.render or sim.kinect (see touchtrack params sim)");
+                       "stage.name=value for the scenario's stage, sim.render or sim.kinect (see touchtrack params sim)");
   simulate->add_option("--preview", options->preview,
-                       "a PNG contact sheet of the first, middle and last frames (colour | false-colour depth)");
+                       "a PNG contact sheet of the first scene's first, middle and last frames (colour | false-colour depth)");
   simulate->callback([options] {
-    if (options->scenario != "static") {
-      throw Error("simulate: '" + options->scenario + "' is not a scenario; expected static");
+    const auto entry = std::find_if(Scenarios().begin(), Scenarios().end(),
+                                    [&](const ScenarioEntry& e) { return e.name == options->scenario; });
+    if (entry == Scenarios().end()) {
+      throw Error("simulate: '" + options->scenario + "' is not a scenario; expected one of " + ScenarioNames());
     }
     const std::filesystem::path output(options->output);
     RequireNewOrEmptyFolder(output);
-    const Mesh model = LoadObject(options->object);
 
-    StaticSceneParams scene_params;
-    RenderParams render;
-    KinectSensorParams sensor = options->ideal ? KinectSensorParams::Ideal() : KinectSensorParams{};
-    if (options->seed) sensor.seed = *options->seed;
-    ApplyStageSettings(options->settings, "--set", scene_params, render, sensor);
+    ScenarioWriteOptions write;
+    write.sensor = options->ideal ? KinectSensorParams::Ideal() : KinectSensorParams{};
+    if (options->seed) write.sensor.seed = *options->seed;
+    const std::unique_ptr<Scenario> scenario = entry->build(*options, write.render, write.sensor);
 
-    const StaticScene scene = MakeStaticScene(model, scene_params);
-    constexpr int kObjectId = 1;
-    WriteBopModels(output / "models", {{kObjectId, &model}});
-    BopWriterOptions writer_options;
-    writer_options.depth_unit_m = sensor.depth_unit_m;
-    BopSceneWriter writer(output / "test" / "000001", writer_options);
-    FrameSimulator simulator(CameraIntrinsics::KinectV1(), render, sensor);
-    const SceneObject object{&model, scene.camera_T_model, Rgb8{128, 128, 128}, kObjectId};
-
-    const int n_frames = scene_params.n_frames;
-    const auto in_preview = [n_frames](int index) { return index == 0 || index == n_frames / 2 || index == n_frames - 1; };
+    const int n_first = scenario->scenes().front().n_frames;
+    const auto in_preview = [n_first](int index) { return index == 0 || index == n_first / 2 || index == n_first - 1; };
     std::vector<RgbdFrame> preview_frames;
-    const auto start = std::chrono::steady_clock::now();
-    for (int index = 0; index < n_frames; ++index) {
-      const double t_s = static_cast<double>(index) / static_cast<double>(scene_params.rate_hz);
-      RgbdFrame frame = simulator.Simulate({object}, {scene.table}, index, t_s);
-      writer.Write(frame, {GroundTruthPose{kObjectId, scene.camera_T_model}});
-      if (!options->preview.empty() && in_preview(index)) preview_frames.push_back(std::move(frame));
+    if (!options->preview.empty()) {
+      write.on_frame = [&](std::size_t scene, int index, const RgbdFrame& frame) {
+        if (scene == 0 && in_preview(index)) preview_frames.push_back(frame);
+      };
     }
-    writer.Finish();
+    const ScenarioWriteResult result = WriteScenario(*scenario, output, write);
     if (!options->preview.empty()) {
       // The colour ramp spans the depth the first frame holds.
       std::uint16_t lowest = 0xFFFF;
@@ -115,9 +153,9 @@ void AddSimulateCommand(CLI::App& app) {
       SaveColorPng(options->preview, ContactSheet(preview_frames, static_cast<float>(lowest) * unit_m,
                                                   static_cast<float>(highest) * unit_m));
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("wrote %d frames of 'static' to %s (models/, test/000001/), %.1f ms a frame with writing\n",
-                scene_params.n_frames, output.string().c_str(), 1000.0 * seconds / scene_params.n_frames);
+    std::printf("wrote %zu frames of '%s' in %zu scene%s to %s (models/, test/), %.1f ms a frame with writing\n",
+                result.n_frames, options->scenario.c_str(), result.n_scenes, result.n_scenes == 1 ? "" : "s",
+                output.string().c_str(), 1000.0 * result.seconds / static_cast<double>(std::max<std::size_t>(1, result.n_frames)));
     if (!options->preview.empty()) std::printf("wrote the preview %s\n", options->preview.c_str());
   });
 }

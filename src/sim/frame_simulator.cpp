@@ -12,6 +12,19 @@ FrameSimulator::FrameSimulator(const CameraIntrinsics& intrinsics, const RenderP
 
 RgbdFrame FrameSimulator::Simulate(const std::vector<SceneObject>& objects, const std::vector<GroundPlane>& planes,
                                    std::int64_t frame_index, double timestamp_s) {
+  RgbdFrame frame;
+  SimulateInto(objects, planes, frame_index, timestamp_s, frame);
+  return frame;
+}
+
+void FrameSimulator::set_light_camera_m(const Eigen::Vector3f& light_camera_m) {
+  render_.light_x_m = light_camera_m.x();
+  render_.light_y_m = light_camera_m.y();
+  render_.light_z_m = light_camera_m.z();
+}
+
+void FrameSimulator::SimulateInto(const std::vector<SceneObject>& objects, const std::vector<GroundPlane>& planes,
+                                  std::int64_t frame_index, double timestamp_s, RgbdFrame& frame) {
   Render(intrinsics_, objects, planes, render_, camera_view_);
   const RenderedView* projector_view = nullptr;
   if (sensor_.ir_shadow) {
@@ -29,7 +42,7 @@ RgbdFrame FrameSimulator::Simulate(const std::vector<SceneObject>& objects, cons
     Render(intrinsics_, projector_objects_, projector_planes_, render_, projector_view_);
     projector_view = &projector_view_;
   }
-  return SimulateKinect(camera_view_, projector_view, intrinsics_, frame_index, timestamp_s, sensor_);
+  SimulateKinectInto(camera_view_, projector_view, intrinsics_, frame_index, timestamp_s, sensor_, frame);
 }
 
 }  // namespace touchtrack

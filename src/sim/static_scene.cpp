@@ -1,6 +1,8 @@
 #include "touchtrack/sim/static_scene.h"
 
+#include <memory>
 #include <numbers>
+#include <utility>
 
 #include "touchtrack/core/error.h"
 
@@ -39,6 +41,38 @@ StaticScene MakeStaticScene(const Mesh& model_m, const StaticSceneParams& params
   scene.table.n_camera = camera_T_world.linear() * Eigen::Vector3f::UnitZ();
   scene.table.d_m = scene.table.n_camera.dot(camera_T_world.translation());
   return scene;
+}
+
+namespace {
+
+class StaticScenario final : public Scenario {
+ public:
+  StaticScenario(ScenarioModel model, const StaticSceneParams& params)
+      : models_{std::move(model)}, scene_(MakeStaticScene(models_.front().mesh_m, params)) {
+    scenes_.push_back({1, params.n_frames, params.rate_hz, models_.front().name + " still on a table"});
+  }
+  [[nodiscard]] std::string_view name() const override { return "static"; }
+  [[nodiscard]] const std::vector<ScenarioModel>& models() const override { return models_; }
+  [[nodiscard]] const std::vector<ScenarioScene>& scenes() const override { return scenes_; }
+  void Frame(std::size_t /*scene*/, int frame_index, ScenarioFrame& frame) const override {
+    const ScenarioModel& model = models_.front();
+    frame.timestamp_s = frame_index / scenes_.front().rate_hz;
+    frame.objects.assign({SceneObject{&model.mesh_m, scene_.camera_T_model, Rgb8{128, 128, 128}, model.obj_id}});
+    frame.planes.assign({scene_.table});
+    frame.truth.assign({GroundTruthPose{model.obj_id, scene_.camera_T_model}});
+    frame.light_camera_m.reset();
+  }
+
+ private:
+  std::vector<ScenarioModel> models_;
+  StaticScene scene_;
+  std::vector<ScenarioScene> scenes_;
+};
+
+}  // namespace
+
+std::unique_ptr<Scenario> MakeStaticScenario(ScenarioModel model, const StaticSceneParams& params) {
+  return std::make_unique<StaticScenario>(std::move(model), params);
 }
 
 }  // namespace touchtrack

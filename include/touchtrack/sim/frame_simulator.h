@@ -19,6 +19,12 @@ class FrameSimulator {
   // projector's view is rendered only when the sensor model needs it (ir_shadow on).
   [[nodiscard]] RgbdFrame Simulate(const std::vector<SceneObject>& objects, const std::vector<GroundPlane>& planes,
                                    std::int64_t frame_index, double timestamp_s);
+  // The same, into `frame`, reusing its buffers (the frame loop's form).
+  void SimulateInto(const std::vector<SceneObject>& objects, const std::vector<GroundPlane>& planes,
+                    std::int64_t frame_index, double timestamp_s, RgbdFrame& frame);
+
+  // Moves the point light (camera frame) for the following frames (a moving light).
+  void set_light_camera_m(const Eigen::Vector3f& light_camera_m);
 
   // The ideal view of the last Simulate call, before the sensor model (for tests and previews).
   [[nodiscard]] const RenderedView& ideal_view() const { return camera_view_; }

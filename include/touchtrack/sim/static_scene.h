@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "touchtrack/core/params.h"
 #include "touchtrack/core/pose.h"
 #include "touchtrack/sim/renderer.h"
+#include "touchtrack/sim/scenario.h"
 
 namespace touchtrack {
 
@@ -47,5 +49,8 @@ struct StaticScene {
   GroundPlane table;
 };
 [[nodiscard]] StaticScene MakeStaticScene(const Mesh& model_m, const StaticSceneParams& params);
+
+// The `static` scenario: one scene of `model` still on the table (obj_id of the model).
+[[nodiscard]] std::unique_ptr<Scenario> MakeStaticScenario(ScenarioModel model, const StaticSceneParams& params);
 
 }  // namespace touchtrack
