@@ -16,6 +16,7 @@
 #include "touchtrack/sim/procedural_mug.h"
 #include "touchtrack/sim/renderer.h"
 #include "touchtrack/sim/static_scene.h"
+#include "touchtrack/sim/track_study.h"
 
 namespace touchtrack::app {
 namespace {
@@ -34,6 +35,7 @@ std::vector<ParamInfo> AllParams() {
   append(DescribeParams<RenderParams>());
   append(DescribeParams<KinectSensorParams>());
   append(DescribeParams<StaticSceneParams>());
+  append(DescribeParams<TrackStudyParams>());
   return all;
 }
 

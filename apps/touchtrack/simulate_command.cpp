@@ -22,6 +22,7 @@
 #include "touchtrack/sim/procedural_duck.h"
 #include "touchtrack/sim/procedural_mug.h"
 #include "touchtrack/sim/static_scene.h"
+#include "touchtrack/sim/track_study.h"
 
 namespace touchtrack::app {
 namespace {
@@ -75,12 +76,18 @@ struct ScenarioEntry {
 const std::vector<ScenarioEntry>& Scenarios() {
   static const std::vector<ScenarioEntry> scenarios = {
       {"static", "one object still on a table",
-       [](const SimulateOptions& o, RenderParams& render, KinectSensorParams& sensor) {
+       [](const SimulateOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
          StaticSceneParams params;
          ApplyStageSettings(o.settings, "--set", params, render, sensor);
          std::vector<ScenarioModel> models = LoadObjects(o.objects, {"mug"});
          if (models.size() != 1) throw Error("simulate static: takes one --object, not " + std::to_string(models.size()));
          return MakeStaticScenario(std::move(models.front()), params);
+       }},
+      {"track-study", "the thesis' chapter 4: objects on a toy train around an oval track, motion-capture truth",
+       [](const SimulateOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
+         TrackStudyParams params;
+         ApplyStageSettings(o.settings, "--set", params, render, sensor);
+         return std::make_unique<TrackStudyScenario>(LoadObjects(o.objects, {"mug", "duck"}), params);
        }},
   };
   return scenarios;

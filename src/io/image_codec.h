@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include "touchtrack/core/image.h"
+#include "touchtrack/io/atomic_file.h"
 
 namespace touchtrack {
 
@@ -57,11 +58,5 @@ void CheckDepthPngHeader(const std::filesystem::path& file, const PngHeader& hea
 void WriteDepthPng(const std::filesystem::path& file, const DepthImage& depth);
 void WriteColorPng(const std::filesystem::path& file, const ColorImage& color);
 void WriteGrayPng(const std::filesystem::path& file, const GrayImage& gray);  // 8-bit previews, masks
-
-// Writes `bytes` to `file` atomically: `<file>.tmp` in the same folder, written, optionally
-// fsync'ed, then renamed over `file`. The images above use kNone (a recorder writes two per
-// frame; rename alone keeps readers from seeing half a file); the BOP JSON files kToDisk.
-enum class FileSync { kNone, kToDisk };
-void WriteFileAtomically(const std::filesystem::path& file, std::string_view bytes, FileSync sync);
 
 }  // namespace touchtrack

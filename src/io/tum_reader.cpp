@@ -19,6 +19,8 @@
 
 #include "io/image_codec.h"
 #include "io/sequence_readers.h"
+#include "io/text_lines.h"
+#include "touchtrack/io/trajectory.h"
 #include "touchtrack/core/error.h"
 
 namespace touchtrack::sequence_detail {
@@ -36,45 +38,10 @@ struct ListEntry {
   int line = 0;      // 1-based line in the list file
 };
 
-struct GroundTruthSample {
-  double timestamp_s = 0.0;
-  Eigen::Vector3d world_t_camera_m = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond world_R_camera = Eigen::Quaterniond::Identity();
-};
-
-std::string LineField(int line) { return "line " + std::to_string(line); }
-
-bool ParseDouble(const std::string& token, double& value) {
-  const char* end = token.data() + token.size();
-  const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-  return ec == std::errc{} && ptr == end && std::isfinite(value);
-}
-
-// Calls on_line(tokens, line_number) for every line that is not empty or a '#' comment.
-template <typename OnLine>
-void ForEachDataLine(const std::filesystem::path& file, OnLine on_line) {
-  std::ifstream in(file);
-  if (!in) throw FileError(file, "cannot open the file for reading");
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    std::istringstream tokens_in(text);
-    std::vector<std::string> tokens;
-    for (std::string token; tokens_in >> token;) tokens.push_back(token);
-    if (tokens.empty() || tokens.front().front() == '#') continue;
-    on_line(tokens, line);
-  }
-  if (in.bad()) throw FileError(file, "cannot read the file (I/O error)");
-}
-
-void CheckIncreasing(const std::filesystem::path& file, int line, const std::string& token, double timestamp_s,
-                     const std::optional<double>& previous_s) {
-  if (previous_s && !(timestamp_s > *previous_s)) {
-    throw FieldError(file, LineField(line),
-                     "timestamp " + token + " is not after the previous line's; expected increasing timestamps");
-  }
-}
+using text_detail::CheckIncreasing;
+using text_detail::ForEachDataLine;
+using text_detail::LineField;
+using text_detail::ParseDouble;
 
 std::vector<ListEntry> ReadImageList(const std::filesystem::path& file) {
   std::vector<ListEntry> entries;
@@ -90,29 +57,6 @@ std::vector<ListEntry> ReadImageList(const std::filesystem::path& file) {
     entries.push_back(std::move(entry));
   });
   return entries;
-}
-
-std::vector<GroundTruthSample> ReadGroundTruthFile(const std::filesystem::path& file) {
-  std::vector<GroundTruthSample> samples;
-  ForEachDataLine(file, [&](const std::vector<std::string>& tokens, int line) {
-    std::array<double, 8> v{};
-    bool ok = tokens.size() == v.size();
-    for (std::size_t i = 0; ok && i < v.size(); ++i) ok = ParseDouble(tokens[i], v[i]);
-    if (!ok) throw FieldError(file, LineField(line), "expected 8 numbers 'timestamp tx ty tz qx qy qz qw'");
-    CheckIncreasing(file, line, tokens[0], v[0],
-                    samples.empty() ? std::nullopt : std::optional<double>(samples.back().timestamp_s));
-    GroundTruthSample sample;
-    sample.timestamp_s = v[0];
-    sample.world_t_camera_m = {v[1], v[2], v[3]};
-    sample.world_R_camera = Eigen::Quaterniond(v[7], v[4], v[5], v[6]);  // w, x, y, z
-    const double norm = sample.world_R_camera.norm();
-    if (!(norm > 1e-6)) {
-      throw FieldError(file, LineField(line), "quaternion qx qy qz qw has zero length; expected a unit quaternion");
-    }
-    sample.world_R_camera.coeffs() /= norm;
-    samples.push_back(sample);
-  });
-  return samples;
 }
 
 // associate.py: every (depth, rgb) pair closer than kMaxAssociationGapS, taken greedily from
@@ -202,7 +146,7 @@ class TumSequenceReader final : public SequenceReader {
 
     const std::filesystem::path ground_truth = folder / "groundtruth.txt";
     std::error_code error;
-    if (std::filesystem::exists(ground_truth, error)) ground_truth_ = ReadGroundTruthFile(ground_truth);
+    if (std::filesystem::exists(ground_truth, error)) ground_truth_ = ReadTumTrajectory(ground_truth);
     info_.has_camera_ground_truth = !ground_truth_.empty();
   }
 
@@ -242,18 +186,18 @@ class TumSequenceReader final : public SequenceReader {
       return std::nullopt;
     }
     const auto after = std::upper_bound(ground_truth_.begin(), ground_truth_.end(), t,
-                                        [](double time, const GroundTruthSample& s) { return time < s.timestamp_s; });
+                                        [](double time, const TumPose& s) { return time < s.timestamp_s; });
     Eigen::Vector3d translation_m;
     Eigen::Quaterniond rotation;
     if (after == ground_truth_.end()) {  // t equals the last sample's time
-      translation_m = ground_truth_.back().world_t_camera_m;
-      rotation = ground_truth_.back().world_R_camera;
+      translation_m = ground_truth_.back().t_m;
+      rotation = ground_truth_.back().q;
     } else {
-      const GroundTruthSample& a = *(after - 1);
-      const GroundTruthSample& b = *after;
+      const TumPose& a = *(after - 1);
+      const TumPose& b = *after;
       const double alpha = (t - a.timestamp_s) / (b.timestamp_s - a.timestamp_s);
-      translation_m = (1.0 - alpha) * a.world_t_camera_m + alpha * b.world_t_camera_m;
-      rotation = a.world_R_camera.slerp(alpha, b.world_R_camera);  // takes the shorter arc
+      translation_m = (1.0 - alpha) * a.t_m + alpha * b.t_m;
+      rotation = a.q.slerp(alpha, b.q);  // takes the shorter arc
     }
     Pose world_T_camera = Pose::Identity();
     world_T_camera.linear() = rotation.normalized().toRotationMatrix().cast<float>();
@@ -292,7 +236,7 @@ class TumSequenceReader final : public SequenceReader {
   std::vector<ListEntry> depth_;               // the frames, in depth.txt order
   std::vector<ListEntry> rgb_;
   std::vector<std::ptrdiff_t> rgb_for_depth_;  // per frame: index into rgb_, or -1
-  std::vector<GroundTruthSample> ground_truth_;
+  std::vector<TumPose> ground_truth_;
 };
 
 }  // namespace
