@@ -16,6 +16,7 @@
 #include "touchtrack/sim/procedural_mug.h"
 #include "touchtrack/sim/renderer.h"
 #include "touchtrack/sim/static_scene.h"
+#include "touchtrack/sim/stress_scenarios.h"
 #include "touchtrack/sim/track_study.h"
 
 namespace touchtrack::app {
@@ -36,6 +37,7 @@ std::vector<ParamInfo> AllParams() {
   append(DescribeParams<KinectSensorParams>());
   append(DescribeParams<StaticSceneParams>());
   append(DescribeParams<TrackStudyParams>());
+  append(DescribeParams<StressParams>());
   return all;
 }
 

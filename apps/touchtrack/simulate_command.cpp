@@ -22,6 +22,7 @@
 #include "touchtrack/sim/procedural_duck.h"
 #include "touchtrack/sim/procedural_mug.h"
 #include "touchtrack/sim/static_scene.h"
+#include "touchtrack/sim/stress_scenarios.h"
 #include "touchtrack/sim/track_study.h"
 
 namespace touchtrack::app {
@@ -73,8 +74,19 @@ struct ScenarioEntry {
   std::function<std::unique_ptr<Scenario>(const SimulateOptions&, RenderParams&, KinectSensorParams&)> build;
 };
 
-const std::vector<ScenarioEntry>& Scenarios() {
-  static const std::vector<ScenarioEntry> scenarios = {
+std::string_view StressHelp(StressKind kind) {
+  switch (kind) {
+    case StressKind::kFastMotion: return "the object slides fast, spins, is lifted and tilted";
+    case StressKind::kHandOcclusion: return "a hand sweeps down between the camera and the object";
+    case StressKind::kLeaveView: return "the object slides out of the view and comes back turned";
+    case StressKind::kClutter: return "boxes and another object stand around the object";
+    case StressKind::kLighting: return "the light circles the scene and the sensor's gain drifts";
+  }
+  return "";
+}
+
+std::vector<ScenarioEntry> MakeScenarios() {
+  std::vector<ScenarioEntry> scenarios = {
       {"static", "one object still on a table",
        [](const SimulateOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
          StaticSceneParams params;
@@ -90,6 +102,25 @@ const std::vector<ScenarioEntry>& Scenarios() {
          return std::make_unique<TrackStudyScenario>(LoadObjects(o.objects, {"mug", "duck"}), params);
        }},
   };
+  for (const StressKind kind : AllStressKinds()) {
+    scenarios.push_back({StressScenarioName(kind), StressHelp(kind),
+                         [kind](const SimulateOptions& o, RenderParams& render,
+                                KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
+                           StressParams params;
+                           ApplyStageSettings(o.settings, "--set", params, render, sensor);
+                           std::vector<ScenarioModel> models = LoadObjects(o.objects, {"mug"});
+                           if (models.size() != 1) {
+                             throw Error("simulate " + std::string(StressScenarioName(kind)) + ": takes one --object, not " +
+                                         std::to_string(models.size()));
+                           }
+                           return MakeStressScenario(kind, std::move(models.front()), params);
+                         }});
+  }
+  return scenarios;
+}
+
+const std::vector<ScenarioEntry>& Scenarios() {
+  static const std::vector<ScenarioEntry> scenarios = MakeScenarios();
   return scenarios;
 }
 
@@ -148,15 +179,18 @@ void AddSimulateCommand(CLI::App& app) {
     }
     const ScenarioWriteResult result = WriteScenario(*scenario, output, write);
     if (!options->preview.empty()) {
-      // The colour ramp spans the depth the first frame holds.
-      std::uint16_t lowest = 0xFFFF;
-      std::uint16_t highest = 0;
+      // The colour ramp spans the first frame's depths from the 1st to the 99th percentile,
+      // and no farther than the Kinect's 4 m (an ideal sensor sees the floor to the horizon).
+      std::vector<std::uint16_t> valid;
       for (std::uint16_t raw : preview_frames.front().depth.pixels) {
-        if (raw == 0) continue;
-        lowest = std::min(lowest, raw);
-        highest = std::max(highest, raw);
+        if (raw != 0) valid.push_back(raw);
       }
+      if (valid.empty()) valid.push_back(1);
+      std::sort(valid.begin(), valid.end());
+      const std::uint16_t lowest = valid[valid.size() / 100];
       const float unit_m = preview_frames.front().depth_unit_m;
+      const auto highest = static_cast<std::uint16_t>(
+          std::min<float>(valid[valid.size() - 1 - valid.size() / 100], std::max<float>(lowest + 1.0F, 4.0F / unit_m)));
       SaveColorPng(options->preview, ContactSheet(preview_frames, static_cast<float>(lowest) * unit_m,
                                                   static_cast<float>(highest) * unit_m));
     }
