@@ -3,6 +3,11 @@
 // a 30 Hz recorder pays no per-frame cost that grows with the sequence.
 #include <array>
 #include <charconv>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -83,6 +88,102 @@ std::string JsonByImId(const std::map<std::int64_t, OrderedJson>& entries) {
   return text;
 }
 
+// The images of one frame, to encode and write.
+struct ImageJob {
+  std::filesystem::path depth_file;
+  std::filesystem::path color_file;  // empty: no colour
+  DepthImage depth;
+  ColorImage color;
+
+  void Run() const {
+    WriteDepthPng(depth_file, depth);
+    if (!color_file.empty()) WriteColorPng(color_file, color);
+  }
+};
+
+// Background threads that run ImageJobs; job buffers are recycled so that copying a frame
+// in does not page-fault fresh memory every frame. The first error is kept and rethrown.
+class EncoderPool {
+ public:
+  EncoderPool(int n_threads, int max_pending) : max_pending_(static_cast<std::size_t>(std::max(1, max_pending))) {
+    for (int i = 0; i < n_threads; ++i) threads_.emplace_back([this] { Work(); });
+  }
+  ~EncoderPool() {
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    changed_.notify_all();
+    for (std::thread& thread : threads_) thread.join();
+  }
+  EncoderPool(const EncoderPool&) = delete;
+  EncoderPool& operator=(const EncoderPool&) = delete;
+
+  // A job to fill (recycled when one is free), waiting while max_pending are queued or running.
+  std::unique_ptr<ImageJob> Acquire() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return queue_.size() + n_running_ < max_pending_; });
+    RethrowLocked();
+    if (free_.empty()) return std::make_unique<ImageJob>();
+    std::unique_ptr<ImageJob> job = std::move(free_.back());
+    free_.pop_back();
+    return job;
+  }
+  void Submit(std::unique_ptr<ImageJob> job) {
+    {
+      const std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(job));
+    }
+    changed_.notify_all();
+  }
+  // Waits until every submitted job ran; rethrows the first error.
+  void Drain() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return queue_.empty() && n_running_ == 0; });
+    RethrowLocked();
+  }
+
+ private:
+  void Work() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      changed_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopping, nothing left
+      std::unique_ptr<ImageJob> job = std::move(queue_.front());
+      queue_.pop_front();
+      ++n_running_;
+      lock.unlock();
+      std::exception_ptr failure;
+      try {
+        job->Run();
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      lock.lock();
+      if (failure && !error_) error_ = failure;
+      --n_running_;
+      free_.push_back(std::move(job));
+      changed_.notify_all();
+    }
+  }
+  void RethrowLocked() {
+    if (!error_) return;
+    std::exception_ptr error = error_;
+    error_ = nullptr;
+    std::rethrow_exception(error);
+  }
+
+  const std::size_t max_pending_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::unique_ptr<ImageJob>> queue_;
+  std::vector<std::unique_ptr<ImageJob>> free_;
+  std::size_t n_running_ = 0;
+  bool stopping_ = false;
+  std::exception_ptr error_;
+  std::vector<std::thread> threads_;
+};
+
 }  // namespace
 
 struct BopSceneWriter::State {
@@ -97,6 +198,7 @@ struct BopSceneWriter::State {
   bool any_ground_truth = false;
   bool finished = false;                       // Finish() ran since the last Write()
   std::optional<bool> frames_have_color;       // decided by the first frame
+  std::unique_ptr<EncoderPool> encoders;       // null: Write() writes the images itself
 };
 
 BopSceneWriter::BopSceneWriter(std::filesystem::path folder, BopWriterOptions options)
@@ -107,8 +209,15 @@ BopSceneWriter::BopSceneWriter(std::filesystem::path folder, BopWriterOptions op
     throw FieldError(state_->folder, "depth_unit_m",
                      std::to_string(options.depth_unit_m) + " is not a positive finite number; expected metres per unit > 0");
   }
+  if (options.n_encoder_threads < 0 || options.n_encoder_threads > 64) {
+    throw FieldError(state_->folder, "n_encoder_threads",
+                     std::to_string(options.n_encoder_threads) + " is out of range; expected 0 to 64");
+  }
   CreateFolder(state_->folder / "depth");
   if (options.write_color) CreateFolder(state_->folder / "rgb");
+  if (options.n_encoder_threads > 0) {
+    state_->encoders = std::make_unique<EncoderPool>(options.n_encoder_threads, options.max_pending_frames);
+  }
 }
 
 BopSceneWriter::~BopSceneWriter() {
@@ -154,13 +263,34 @@ void BopSceneWriter::Write(const RgbdFrame& frame, const std::vector<GroundTruth
   }
 
   const double factor = static_cast<double>(frame.depth_unit_m) / static_cast<double>(s.options.depth_unit_m);
+  const bool same_unit = std::abs(factor - 1.0) <= kSameUnitTolerance;
   const std::filesystem::path depth_file = s.folder / "depth" / ImageName(frame.frame_index);
-  if (std::abs(factor - 1.0) <= kSameUnitTolerance) {
-    WriteDepthPng(depth_file, frame.depth);
+  const std::filesystem::path color_file = with_color ? s.folder / "rgb" / ImageName(frame.frame_index) : "";
+  if (s.encoders) {
+    std::unique_ptr<ImageJob> job = s.encoders->Acquire();
+    job->depth_file = depth_file;
+    job->color_file = color_file;
+    if (same_unit) {
+      job->depth.width = frame.depth.width;
+      job->depth.height = frame.depth.height;
+      job->depth.pixels.assign(frame.depth.pixels.begin(), frame.depth.pixels.end());
+    } else {
+      job->depth = RescaleDepth(frame.depth, factor);
+    }
+    if (with_color) {
+      job->color.width = frame.color.width;
+      job->color.height = frame.color.height;
+      job->color.pixels.assign(frame.color.pixels.begin(), frame.color.pixels.end());
+    }
+    s.encoders->Submit(std::move(job));
   } else {
-    WriteDepthPng(depth_file, RescaleDepth(frame.depth, factor));
+    if (same_unit) {
+      WriteDepthPng(depth_file, frame.depth);
+    } else {
+      WriteDepthPng(depth_file, RescaleDepth(frame.depth, factor));
+    }
+    if (with_color) WriteColorPng(color_file, frame.color);
   }
-  if (with_color) WriteColorPng(s.folder / "rgb" / ImageName(frame.frame_index), frame.color);
 
   s.frames_have_color = with_color;
   s.frames.emplace(frame.frame_index, State::FrameRecord{frame.intrinsics, frame.timestamp_s, ground_truth});
@@ -170,6 +300,7 @@ void BopSceneWriter::Write(const RgbdFrame& frame, const std::vector<GroundTruth
 
 void BopSceneWriter::Finish() {
   State& s = *state_;
+  if (s.encoders) s.encoders->Drain();  // the JSON lists only frames whose images exist
   const double depth_scale_mm = MillimetresForJson(s.options.depth_unit_m);
   std::map<std::int64_t, OrderedJson> cameras;
   std::map<std::int64_t, OrderedJson> timestamps;

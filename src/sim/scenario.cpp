@@ -38,6 +38,7 @@ ScenarioWriteResult WriteScenario(const Scenario& scenario, const std::filesyste
     const std::filesystem::path scene_folder = dataset_folder / "test" / scene_name;
     BopWriterOptions writer_options;
     writer_options.depth_unit_m = sensor.depth_unit_m;
+    writer_options.n_encoder_threads = options.n_encoder_threads;
     BopSceneWriter writer(scene_folder, writer_options);
     FrameSimulator simulator(CameraIntrinsics::KinectV1(), options.render, sensor);
     for (int index = 0; index < info.n_frames; ++index) {

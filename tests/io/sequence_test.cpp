@@ -247,6 +247,56 @@ TEST(BopWriterTest, WriteAfterFinishIsKeptByTheNextFinish) {
   EXPECT_EQ(OpenSequence(folder)->info().n_frames, 2U);
 }
 
+TEST(BopWriterTest, EncoderThreadsWriteTheSameFilesAsWritingInline) {
+  BopWriterOptions inline_options;
+  BopWriterOptions threaded_options;
+  threaded_options.n_encoder_threads = 2;
+  threaded_options.max_pending_frames = 3;
+  const fs::path inline_folder = ScratchDir("bop_writer_inline");
+  const fs::path threaded_folder = ScratchDir("bop_writer_threads");
+  {
+    BopSceneWriter inline_writer(inline_folder, inline_options);
+    BopSceneWriter threaded_writer(threaded_folder, threaded_options);
+    RgbdFrame frame;
+    for (int i = 0; i < 20; ++i) {
+      frame = SyntheticFrame(i, 0.1 * i, true);
+      inline_writer.Write(frame, {GroundTruthPose{1, MakePose({0.1F, 0.0F, 0.0F}, {0.0F, 0.0F, 0.5F})}});
+      threaded_writer.Write(frame, {GroundTruthPose{1, MakePose({0.1F, 0.0F, 0.0F}, {0.0F, 0.0F, 0.5F})}});
+      frame.depth.pixels.assign(frame.depth.pixels.size(), 0);  // the writer copied it: changing it now changes nothing
+    }
+    inline_writer.Finish();
+    threaded_writer.Finish();
+  }
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(inline_folder)) {
+    if (entry.is_regular_file()) files.push_back(fs::relative(entry.path(), inline_folder));
+  }
+  ASSERT_EQ(files.size(), 43U);  // 20 depth, 20 rgb, 3 JSON
+  for (const fs::path& file : files) {
+    std::ifstream a(inline_folder / file, std::ios::binary), b(threaded_folder / file, std::ios::binary);
+    const std::string bytes_a((std::istreambuf_iterator<char>(a)), {});
+    const std::string bytes_b((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(bytes_a, bytes_b) << file;
+  }
+}
+
+TEST(BopWriterTest, AnEncoderThreadsErrorIsThrownByALaterCall) {
+  const fs::path folder = ScratchDir("bop_writer_thread_error");
+  BopWriterOptions options;
+  options.n_encoder_threads = 1;
+  BopSceneWriter writer(folder, options);
+  fs::create_directories(folder / "depth" / "000001.png");  // a folder where the image must go
+  writer.Write(SyntheticFrame(1, 0.0, false));
+  try {
+    writer.Finish();
+    FAIL() << "Finish() did not report the failed image";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("000001.png"), std::string::npos) << error.what();
+  }
+  options.n_encoder_threads = -1;
+  EXPECT_THROW(BopSceneWriter(ScratchDir("bop_writer_bad_threads"), options), Error);
+}
+
 TEST(BopWriterTest, DepthInAnotherUnitIsRescaledWithRounding) {
   const fs::path folder = ScratchDir("bop_writer_rescale");
   RgbdFrame frame = SyntheticFrame(0, 0.0, false);

@@ -93,6 +93,12 @@ class SequenceReader {
 struct BopWriterOptions {
   float depth_unit_m = 0.001F;  // stored as depth_scale = depth_unit_m × 1000 (mm per unit)
   bool write_color = true;      // rgb/NNNNNN.png when the frame has colour
+  // 0: Write() encodes and writes the images itself. N > 0: N background threads do, and
+  // Write() only copies the frame (into recycled buffers), waiting while
+  // max_pending_frames are not yet written. PNG encoding (~20–40 ms a noisy frame) then
+  // overlaps whatever produces the frames.
+  int n_encoder_threads = 0;
+  int max_pending_frames = 8;
 };
 
 // Writes a BOP scene folder frame by frame. Images are written as they come; the JSON
@@ -106,12 +112,14 @@ class BopSceneWriter {
   BopSceneWriter(const BopSceneWriter&) = delete;
   BopSceneWriter& operator=(const BopSceneWriter&) = delete;
 
-  // Writes depth (and colour) of `frame` under its frame_index as im_id.
+  // Writes depth (and colour) of `frame` under its frame_index as im_id (or, with encoder
+  // threads, queues them; an error of a queued image is thrown by a later Write or Finish).
   // Depth in another unit is rescaled to the writer's, rounded to the nearest unit; a value
   // beyond uint16 becomes 0 (no measurement). Colour must be on every frame or on none.
   // Throws Error for a duplicate or negative frame_index or unusable intrinsics.
   void Write(const RgbdFrame& frame, const std::vector<GroundTruthPose>& ground_truth = {});
-  // Writes scene_camera.json, frames.json and, if any frame had ground truth, scene_gt.json.
+  // Waits for queued images, then writes scene_camera.json, frames.json and, if any frame
+  // had ground truth, scene_gt.json.
   // May be called again after further Write()s (a checkpoint); each call rewrites all three.
   void Finish();
   [[nodiscard]] std::size_t n_written() const;

@@ -74,6 +74,7 @@ class Scenario {
 struct ScenarioWriteOptions {
   RenderParams render;
   KinectSensorParams sensor;
+  int n_encoder_threads = 2;  // PNG encoding in the background (BopWriterOptions), 0: inline
   // Called after each frame is written (previews, progress); may be empty.
   std::function<void(std::size_t scene, int frame_index, const RgbdFrame& frame)> on_frame;
 };
