@@ -1,0 +1,91 @@
+// Point-to-plane ICP of a model template against an organised depth image
+// (../shared/design/ALGORITHMS.md §3), coarse to fine: first nearest-neighbour association
+// (a KD-tree over the measured points near the object: a wide basin, for large motion),
+// then projective association (each template point meets the measured point at the pixel
+// it projects to: fast and exact near the solution). Robust (Huber) weights, Gauss–Newton
+// on SE(3) with 6×6 normal equations. Measured points in front of the model surface are
+// occluders (a hand), not correspondences.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "touchtrack/core/camera_intrinsics.h"
+#include "touchtrack/core/image.h"
+#include "touchtrack/core/params.h"
+#include "touchtrack/core/pose.h"
+
+namespace touchtrack {
+
+struct IcpParams {
+  static constexpr std::string_view kStage = "track.icp";
+
+  int max_iterations = 12;             // projective iterations at most
+  int nearest_iterations = 0;          // nearest-neighbour iterations first (0: none; a tracker's fallback for large motion)
+  float nearest_max_distance_m = 0.05F;  // a nearest-neighbour pair farther apart is none
+  float max_distance_m = 0.02F;        // a projective pair farther apart (along the ray) is no correspondence
+  float occluder_margin_m = 0.01F;     // a measured point this much nearer the camera than the model is an occluder
+  float huber_m = 0.003F;              // residuals beyond this get weight huber / |r|
+  float min_normal_dot = 0.17F;        // template points whose normal faces away from the ray (cos) are skipped
+  int min_correspondences = 30;        // fewer: the result is not converged (no update)
+  float stop_translation_m = 1e-5F;    // an update smaller than this and …
+  float stop_rotation_rad = 1e-5F;     // … this ends the iterations
+  int search_radius_px = 0;            // 0: the projected pixel only; r: the nearest depth within ±r px
+
+  template <class Visitor>
+  void VisitFields(Visitor& v) {
+    v("max_iterations", max_iterations, ParamRange{1, 200}, "projective Gauss-Newton iterations at most");
+    v("nearest_iterations", nearest_iterations, ParamRange{0, 200},
+      "nearest-neighbour iterations before them: a wider basin for large motion, slower");
+    v("nearest_max_distance_m", nearest_max_distance_m, ParamRange{0.001, 0.5}, "farthest nearest-neighbour pair");
+    v("max_distance_m", max_distance_m, ParamRange{0.001, 0.5}, "model and measured point farther apart are no pair");
+    v("occluder_margin_m", occluder_margin_m, ParamRange{0.001, 0.5},
+      "a measured point this much nearer than the model is an occluder, not a pair");
+    v("huber_m", huber_m, ParamRange{0.0001, 0.1}, "Huber threshold of the point-to-plane residual");
+    v("min_normal_dot", min_normal_dot, ParamRange{0.0, 1.0}, "skip template points seen at a grazing angle (cos)");
+    v("min_correspondences", min_correspondences, ParamRange{6, 100000}, "fewer pairs: no update");
+    v("stop_translation_m", stop_translation_m, ParamRange{0.0, 0.01}, "convergence: translation update");
+    v("stop_rotation_rad", stop_rotation_rad, ParamRange{0.0, 0.1}, "convergence: rotation update");
+    v("search_radius_px", search_radius_px, ParamRange{0, 5}, "look for the nearest depth within ± this many pixels");
+  }
+};
+
+// The template: oriented points of the model surface that may be visible (model frame).
+struct IcpTemplate {
+  const std::vector<Eigen::Vector3f>* points_model = nullptr;
+  const std::vector<Eigen::Vector3f>* normals_model = nullptr;  // unit, outward
+  const std::vector<std::uint32_t>* subset = nullptr;           // indices to use; null: all
+};
+
+// The measured scene: depth (raw units × depth_unit_m = metres), its intrinsics.
+struct IcpScene {
+  const DepthImage* depth = nullptr;
+  float depth_unit_m = 0.001F;
+  CameraIntrinsics intrinsics;
+};
+
+struct IcpResult {
+  Pose camera_T_model = Pose::Identity();
+  bool converged = false;             // stopped by the update threshold, with enough pairs
+  int n_iterations = 0;
+  int n_candidates = 0;               // template points facing the camera and in the image (last iteration)
+  int n_correspondences = 0;          // of them with a measured point within max_distance_m
+  int n_occluded = 0;                 // of them behind an occluder
+  float rms_residual_m = 0.0F;        // point-to-plane, over the correspondences
+  Eigen::Matrix<float, 6, 6> hessian = Eigen::Matrix<float, 6, 6>::Zero();  // JᵀWJ of the last iteration (twist: translation, rotation)
+};
+
+// d r / d δ at δ = 0 of the point-to-plane residual r = (R_δ n) · (Exp(δ) p − q), the model
+// point p and its normal n moved together by the left perturbation Exp(δ) (δ: translation,
+// rotation): [n; q × n]. (The normal's rotation adds n × (p − q) to p × n, giving q × n.)
+[[nodiscard]] Vector6f PointToPlaneJacobian(const Eigen::Vector3f& n_camera, const Eigen::Vector3f& q_camera);
+
+// Refines camera_T_model_initial. Throws Error when the template or scene is missing or
+// their sizes disagree.
+[[nodiscard]] IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& camera_T_model_initial,
+                               const IcpParams& params);
+
+}  // namespace touchtrack

@@ -1,0 +1,238 @@
+#include "touchtrack/track/icp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+#include "touchtrack/core/error.h"
+#include "touchtrack/scene/kd_tree.h"
+
+namespace touchtrack {
+namespace {
+
+struct Normals6 {
+  Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+  double sum_sq = 0.0;
+  int n_candidates = 0;
+  int n_pairs = 0;
+  int n_occluded = 0;
+};
+
+// The measured depth (metres) nearest to `expected_z_m` within ±radius px of (u, v), or 0.
+float MeasuredDepth(const IcpScene& scene, int u, int v, int radius, float expected_z_m) {
+  const DepthImage& depth = *scene.depth;
+  float best = 0.0F;
+  float best_gap = 1e30F;
+  for (int dv = -radius; dv <= radius; ++dv) {
+    const int y = v + dv;
+    if (y < 0 || y >= depth.height) continue;
+    for (int du = -radius; du <= radius; ++du) {
+      const int x = u + du;
+      if (x < 0 || x >= depth.width) continue;
+      const std::uint16_t raw = depth.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(depth.width) +
+                                             static_cast<std::size_t>(x)];
+      if (raw == 0) continue;
+      const float z = static_cast<float>(raw) * scene.depth_unit_m;
+      const float gap = std::abs(z - expected_z_m);
+      if (gap < best_gap) {
+        best_gap = gap;
+        best = z;
+      }
+    }
+  }
+  return best;
+}
+
+// One linearisation at camera_T_model: the point-to-plane normal equations.
+Normals6 Linearise(const IcpTemplate& model, const IcpScene& scene, const Pose& camera_T_model, const IcpParams& params) {
+  Normals6 out;
+  const CameraIntrinsics& k = scene.intrinsics;
+  const Eigen::Matrix3f rotation = camera_T_model.linear();
+  const Eigen::Vector3f translation = camera_T_model.translation();
+  const std::size_t n = model.subset != nullptr ? model.subset->size() : model.points_model->size();
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t i = model.subset != nullptr ? (*model.subset)[j] : j;
+    const Eigen::Vector3f p = rotation * (*model.points_model)[i] + translation;
+    if (p.z() <= 0.0F) continue;
+    const Eigen::Vector3f normal = rotation * (*model.normals_model)[i];
+    // Facing the camera: the normal against the ray from the camera to the point.
+    if (-normal.dot(p) < params.min_normal_dot * p.norm()) continue;
+    const float u = k.fx_px * p.x() / p.z() + k.cx_px;
+    const float v = k.fy_px * p.y() / p.z() + k.cy_px;
+    const int ui = static_cast<int>(std::lround(u));
+    const int vi = static_cast<int>(std::lround(v));
+    if (ui < 0 || vi < 0 || ui >= scene.depth->width || vi >= scene.depth->height) continue;
+    ++out.n_candidates;
+    const float z = MeasuredDepth(scene, ui, vi, params.search_radius_px, p.z());
+    if (z == 0.0F) continue;
+    if (z < p.z() - params.occluder_margin_m) {
+      ++out.n_occluded;
+      continue;
+    }
+    const Eigen::Vector3f q = k.Unproject(static_cast<float>(ui), static_cast<float>(vi), z);
+    const float residual = normal.dot(p - q);
+    if (std::abs(z - p.z()) > params.max_distance_m) continue;
+    const float abs_r = std::abs(residual);
+    const double weight = abs_r <= params.huber_m ? 1.0 : static_cast<double>(params.huber_m / abs_r);
+    const Eigen::Matrix<double, 6, 1> jacobian = PointToPlaneJacobian(normal, q).cast<double>();
+    out.h.noalias() += weight * jacobian * jacobian.transpose();
+    out.g.noalias() += weight * static_cast<double>(residual) * jacobian;
+    out.sum_sq += static_cast<double>(residual) * static_cast<double>(residual);
+    ++out.n_pairs;
+  }
+  return out;
+}
+
+// The measured points within `radius_m` of `centre_camera` (the object's neighbourhood).
+std::vector<Eigen::Vector3f> MeasuredPointsNear(const IcpScene& scene, const Eigen::Vector3f& centre_camera, float radius_m) {
+  std::vector<Eigen::Vector3f> points;
+  const DepthImage& depth = *scene.depth;
+  const CameraIntrinsics& k = scene.intrinsics;
+  // Only the pixels of the sphere's image.
+  int u_min = 0, u_max = depth.width - 1, v_min = 0, v_max = depth.height - 1;
+  if (centre_camera.z() > radius_m) {
+    const float near_z = centre_camera.z() - radius_m;
+    const float reach_u = k.fx_px * radius_m / near_z, reach_v = k.fy_px * radius_m / near_z;
+    const Eigen::Vector2f c = k.Project(centre_camera);
+    u_min = std::max(u_min, static_cast<int>(c.x() - reach_u));
+    u_max = std::min(u_max, static_cast<int>(c.x() + reach_u) + 1);
+    v_min = std::max(v_min, static_cast<int>(c.y() - reach_v));
+    v_max = std::min(v_max, static_cast<int>(c.y() + reach_v) + 1);
+  }
+  const float radius_sq = radius_m * radius_m;
+  for (int v = v_min; v <= v_max; ++v) {
+    for (int u = u_min; u <= u_max; ++u) {
+      const std::uint16_t raw = depth.pixels[static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.width) +
+                                             static_cast<std::size_t>(u)];
+      if (raw == 0) continue;
+      const Eigen::Vector3f q = k.Unproject(static_cast<float>(u), static_cast<float>(v), static_cast<float>(raw) * scene.depth_unit_m);
+      if ((q - centre_camera).squaredNorm() <= radius_sq) points.push_back(q);
+    }
+  }
+  return points;
+}
+
+// One linearisation with nearest-neighbour pairs (camera-facing template points only).
+Normals6 LineariseNearest(const IcpTemplate& model, const KdTree& measured, const Pose& camera_T_model,
+                          const IcpParams& params) {
+  Normals6 out;
+  const Eigen::Matrix3f rotation = camera_T_model.linear();
+  const Eigen::Vector3f translation = camera_T_model.translation();
+  const std::size_t n = model.subset != nullptr ? model.subset->size() : model.points_model->size();
+  const float max_sq = params.nearest_max_distance_m * params.nearest_max_distance_m;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t i = model.subset != nullptr ? (*model.subset)[j] : j;
+    const Eigen::Vector3f p = rotation * (*model.points_model)[i] + translation;
+    const Eigen::Vector3f normal = rotation * (*model.normals_model)[i];
+    if (p.z() <= 0.0F || -normal.dot(p) < params.min_normal_dot * p.norm()) continue;
+    ++out.n_candidates;
+    const std::vector<Neighbor> nearest = measured.Nearest(p, 1);
+    if (nearest.empty() || nearest.front().distance_sq_m2 > max_sq) continue;
+    const Eigen::Vector3f& q = measured.points()[nearest.front().index];
+    const float residual = normal.dot(p - q);
+    const float abs_r = std::abs(residual);
+    const double weight = abs_r <= params.huber_m ? 1.0 : static_cast<double>(params.huber_m / abs_r);
+    const Eigen::Matrix<double, 6, 1> jacobian = PointToPlaneJacobian(normal, q).cast<double>();
+    out.h.noalias() += weight * jacobian * jacobian.transpose();
+    out.g.noalias() += weight * static_cast<double>(residual) * jacobian;
+    out.sum_sq += static_cast<double>(residual) * static_cast<double>(residual);
+    ++out.n_pairs;
+  }
+  return out;
+}
+
+// The Gauss-Newton step of `normals`, damped a little so that an unobservable direction
+// (rotation about a symmetry axis) does not drift; nullopt when it is not finite.
+std::optional<Vector6f> Step(const Normals6& normals) {
+  Eigen::Matrix<double, 6, 6> h = normals.h;
+  h.diagonal().array() += 1e-6 * h.trace() / 6.0;
+  const Eigen::Matrix<double, 6, 1> delta = -h.ldlt().solve(normals.g);
+  if (!delta.allFinite()) return std::nullopt;
+  return delta.cast<float>();
+}
+
+}  // namespace
+
+Vector6f PointToPlaneJacobian(const Eigen::Vector3f& n_camera, const Eigen::Vector3f& q_camera) {
+  Vector6f jacobian;
+  jacobian.head<3>() = n_camera;
+  jacobian.tail<3>() = q_camera.cross(n_camera);
+  return jacobian;
+}
+
+IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& camera_T_model_initial,
+                 const IcpParams& params) {
+  if (model.points_model == nullptr || model.normals_model == nullptr ||
+      model.points_model->size() != model.normals_model->size()) {
+    throw Error("ICP: the template needs points and as many normals");
+  }
+  if (scene.depth == nullptr || scene.depth->width != scene.intrinsics.width_px ||
+      scene.depth->height != scene.intrinsics.height_px) {
+    throw Error("ICP: the scene needs a depth image of the intrinsics' size");
+  }
+  if (model.subset != nullptr) {
+    for (const std::uint32_t i : *model.subset) {
+      if (i >= model.points_model->size()) {
+        throw Error("ICP: template subset index " + std::to_string(i) + " is beyond its " +
+                    std::to_string(model.points_model->size()) + " points");
+      }
+    }
+  }
+  IcpResult result;
+  result.camera_T_model = camera_T_model_initial;
+  if (params.nearest_iterations > 0) {
+    // The template's bounding sphere at the current pose bounds where its pairs can be.
+    Eigen::Vector3f centre_model = Eigen::Vector3f::Zero();
+    for (const Eigen::Vector3f& p : *model.points_model) centre_model += p;
+    centre_model /= static_cast<float>(std::max<std::size_t>(1, model.points_model->size()));
+    float radius_m = 0.0F;
+    for (const Eigen::Vector3f& p : *model.points_model) radius_m = std::max(radius_m, (p - centre_model).norm());
+    const KdTree measured(MeasuredPointsNear(scene, result.camera_T_model * centre_model,
+                                             radius_m + params.nearest_max_distance_m));
+    for (int iteration = 0; iteration < params.nearest_iterations && measured.size() > 0; ++iteration) {
+      const Normals6 normals = LineariseNearest(model, measured, result.camera_T_model, params);
+      if (normals.n_pairs < params.min_correspondences) break;
+      const std::optional<Vector6f> delta = Step(normals);
+      if (!delta) break;
+      result.camera_T_model = ExpSE3(*delta) * result.camera_T_model;
+      if (delta->head<3>().norm() < params.stop_translation_m && delta->tail<3>().norm() < params.stop_rotation_rad) break;
+    }
+  }
+  for (int iteration = 0; iteration < params.max_iterations; ++iteration) {
+    const Normals6 normals = Linearise(model, scene, result.camera_T_model, params);
+    result.n_iterations = iteration + 1;
+    result.n_candidates = normals.n_candidates;
+    result.n_correspondences = normals.n_pairs;
+    result.n_occluded = normals.n_occluded;
+    result.hessian = normals.h.cast<float>();
+    result.rms_residual_m =
+        normals.n_pairs > 0 ? static_cast<float>(std::sqrt(normals.sum_sq / normals.n_pairs)) : 0.0F;
+    if (normals.n_pairs < params.min_correspondences) {
+      result.converged = false;
+      return result;
+    }
+    const std::optional<Vector6f> delta = Step(normals);
+    if (!delta) return result;
+    result.camera_T_model = ExpSE3(*delta) * result.camera_T_model;
+    if (delta->head<3>().norm() < params.stop_translation_m && delta->tail<3>().norm() < params.stop_rotation_rad) {
+      result.converged = true;
+      // The statistics describe the final pose: one more linearisation is cheap.
+      const Normals6 final_normals = Linearise(model, scene, result.camera_T_model, params);
+      result.n_candidates = final_normals.n_candidates;
+      result.n_correspondences = final_normals.n_pairs;
+      result.n_occluded = final_normals.n_occluded;
+      result.hessian = final_normals.h.cast<float>();
+      result.rms_residual_m = final_normals.n_pairs > 0
+                                  ? static_cast<float>(std::sqrt(final_normals.sum_sq / final_normals.n_pairs))
+                                  : 0.0F;
+      return result;
+    }
+  }
+  return result;
+}
+
+}  // namespace touchtrack
