@@ -11,6 +11,14 @@
 #include "touchtrack/scene/kd_tree.h"
 
 namespace touchtrack {
+
+Vector6f PointToPlaneJacobian(const Eigen::Vector3f& n_camera, const Eigen::Vector3f& q_camera) {
+  Vector6f jacobian;
+  jacobian.head<3>() = n_camera;
+  jacobian.tail<3>() = q_camera.cross(n_camera);
+  return jacobian;
+}
+
 namespace {
 
 struct Normals6 {
@@ -20,6 +28,18 @@ struct Normals6 {
   int n_candidates = 0;
   int n_pairs = 0;
   int n_occluded = 0;
+
+  // One pair: model point p (normal n) and measured point q, camera frame, Huber-weighted.
+  void Add(const Eigen::Vector3f& p, const Eigen::Vector3f& n, const Eigen::Vector3f& q, float huber_m) {
+    const float residual = n.dot(p - q);
+    const float abs_r = std::abs(residual);
+    const double weight = abs_r <= huber_m ? 1.0 : static_cast<double>(huber_m / abs_r);
+    const Eigen::Matrix<double, 6, 1> jacobian = PointToPlaneJacobian(n, q).cast<double>();
+    h.noalias() += weight * jacobian * jacobian.transpose();
+    g.noalias() += weight * static_cast<double>(residual) * jacobian;
+    sum_sq += static_cast<double>(residual) * static_cast<double>(residual);
+    ++n_pairs;
+  }
 };
 
 // The measured depth (metres) nearest to `expected_z_m` within ±radius px of (u, v), or 0.
@@ -74,15 +94,8 @@ Normals6 Linearise(const IcpTemplate& model, const IcpScene& scene, const Pose& 
       continue;
     }
     const Eigen::Vector3f q = k.Unproject(static_cast<float>(ui), static_cast<float>(vi), z);
-    const float residual = normal.dot(p - q);
     if (std::abs(z - p.z()) > params.max_distance_m) continue;
-    const float abs_r = std::abs(residual);
-    const double weight = abs_r <= params.huber_m ? 1.0 : static_cast<double>(params.huber_m / abs_r);
-    const Eigen::Matrix<double, 6, 1> jacobian = PointToPlaneJacobian(normal, q).cast<double>();
-    out.h.noalias() += weight * jacobian * jacobian.transpose();
-    out.g.noalias() += weight * static_cast<double>(residual) * jacobian;
-    out.sum_sq += static_cast<double>(residual) * static_cast<double>(residual);
-    ++out.n_pairs;
+    out.Add(p, normal, q, params.huber_m);
   }
   return out;
 }
@@ -132,15 +145,7 @@ Normals6 LineariseNearest(const IcpTemplate& model, const KdTree& measured, cons
     ++out.n_candidates;
     const std::vector<Neighbor> nearest = measured.Nearest(p, 1);
     if (nearest.empty() || nearest.front().distance_sq_m2 > max_sq) continue;
-    const Eigen::Vector3f& q = measured.points()[nearest.front().index];
-    const float residual = normal.dot(p - q);
-    const float abs_r = std::abs(residual);
-    const double weight = abs_r <= params.huber_m ? 1.0 : static_cast<double>(params.huber_m / abs_r);
-    const Eigen::Matrix<double, 6, 1> jacobian = PointToPlaneJacobian(normal, q).cast<double>();
-    out.h.noalias() += weight * jacobian * jacobian.transpose();
-    out.g.noalias() += weight * static_cast<double>(residual) * jacobian;
-    out.sum_sq += static_cast<double>(residual) * static_cast<double>(residual);
-    ++out.n_pairs;
+    out.Add(p, normal, measured.points()[nearest.front().index], params.huber_m);
   }
   return out;
 }
@@ -156,13 +161,6 @@ std::optional<Vector6f> Step(const Normals6& normals) {
 }
 
 }  // namespace
-
-Vector6f PointToPlaneJacobian(const Eigen::Vector3f& n_camera, const Eigen::Vector3f& q_camera) {
-  Vector6f jacobian;
-  jacobian.head<3>() = n_camera;
-  jacobian.tail<3>() = q_camera.cross(n_camera);
-  return jacobian;
-}
 
 IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& camera_T_model_initial,
                  const IcpParams& params) {
