@@ -16,4 +16,7 @@ void AddGenerateCommand(CLI::App& app);
 // `touchtrack simulate SCENARIO -o DIR`: a simulated sequence with ground truth (BOP).
 void AddSimulateCommand(CLI::App& app);
 
+// `touchtrack eval --estimate E --truth T [--align PAIRS]`: tracking error (thesis chapter 4).
+void AddEvalCommand(CLI::App& app);
+
 }  // namespace touchtrack::app

@@ -17,6 +17,7 @@
 #include "touchtrack/sim/renderer.h"
 #include "touchtrack/sim/static_scene.h"
 #include "touchtrack/sim/stress_scenarios.h"
+#include "touchtrack/sim/touch_study.h"
 #include "touchtrack/sim/track_study.h"
 
 namespace touchtrack::app {
@@ -38,6 +39,7 @@ std::vector<ParamInfo> AllParams() {
   append(DescribeParams<StaticSceneParams>());
   append(DescribeParams<TrackStudyParams>());
   append(DescribeParams<StressParams>());
+  append(DescribeParams<TouchStudyParams>());
   return all;
 }
 

@@ -23,6 +23,7 @@
 #include "touchtrack/sim/procedural_mug.h"
 #include "touchtrack/sim/static_scene.h"
 #include "touchtrack/sim/stress_scenarios.h"
+#include "touchtrack/sim/touch_study.h"
 #include "touchtrack/sim/track_study.h"
 
 namespace touchtrack::app {
@@ -100,6 +101,15 @@ std::vector<ScenarioEntry> MakeScenarios() {
          TrackStudyParams params;
          ApplyStageSettings(o.settings, "--set", params, render, sensor);
          return std::make_unique<TrackStudyScenario>(LoadObjects(o.objects, {"mug", "duck"}), params);
+       }},
+      {"touch-study", "the thesis' chapter 5: a mug with 1, 2, 4, 6 zones, 16 participants touching each zone 10 times",
+       [](const SimulateOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
+         if (!o.objects.empty()) throw Error("simulate touch-study: uses the built-in mug (its zones are on it); no --object");
+         TouchStudyParams params;
+         MugParams mug;
+         HandParams hand;
+         ApplyStageSettings(o.settings, "--set", params, mug, hand, render, sensor);
+         return MakeTouchStudyScenario(params, mug, hand);
        }},
   };
   for (const StressKind kind : AllStressKinds()) {

@@ -195,6 +195,8 @@ class BopSceneReader final : public SequenceReader {
     return frame;
   }
 
+  [[nodiscard]] double TimestampS(std::size_t position) const override { return frames_.at(position).timestamp_s; }
+
   [[nodiscard]] std::vector<GroundTruthPose> ObjectGroundTruth(std::size_t position) const override {
     if (ground_truth_.empty()) return {};
     return ground_truth_.at(position);

@@ -174,6 +174,8 @@ class TumSequenceReader final : public SequenceReader {
     return frame;
   }
 
+  [[nodiscard]] double TimestampS(std::size_t position) const override { return depth_.at(position).timestamp_s; }
+
   [[nodiscard]] std::vector<GroundTruthPose> ObjectGroundTruth(std::size_t /*position*/) const override {
     return {};
   }

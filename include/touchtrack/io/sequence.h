@@ -70,6 +70,9 @@ class SequenceReader {
   // Decodes the frame at `position` (0 ≤ position < size()). Throws Error naming the image
   // file for an unreadable, 8-bit or wrongly sized depth image.
   [[nodiscard]] virtual RgbdFrame ReadFrame(std::size_t position) = 0;
+  // That frame's time in seconds, without decoding it (frames.json, TUM lists, or the
+  // position over nominal_rate_hz).
+  [[nodiscard]] virtual double TimestampS(std::size_t position) const = 0;
   // Object ground truth of that frame (empty when there is none).
   [[nodiscard]] virtual std::vector<GroundTruthPose> ObjectGroundTruth(std::size_t position) const = 0;
   // world_T_camera at that frame's time (TUM, interpolated), or nullopt.

@@ -1,0 +1,356 @@
+// touch_gt.json: a header (format, version, scene facts, zones, trials), then one frame per
+// line so the file stays readable and diffable however long the scene is.
+#include "touchtrack/io/touch_truth.h"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/image_codec.h"
+#include "io/sequence_readers.h"
+#include "touchtrack/core/error.h"
+
+namespace touchtrack {
+namespace {
+
+using OrderedJson = nlohmann::ordered_json;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// The double whose shortest decimal form is the float's, so 0.1F is written as 0.1.
+double FloatForJson(float value) {
+  std::array<char, 32> text{};
+  const auto [end, ec] = std::to_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc{}) return static_cast<double>(value);
+  *end = '\0';
+  return std::strtod(text.data(), nullptr);
+}
+
+// Millimetres from metres at 9 significant digits (what a float holds): reads back (× 0.001,
+// to float) as the same float.
+double MillimetresForJson(float metres) {
+  std::array<char, 40> text{};
+  std::snprintf(text.data(), text.size(), "%.9g", FloatForJson(metres) * 1000.0);
+  return std::strtod(text.data(), nullptr);
+}
+
+OrderedJson MillimetreArray(const Eigen::Vector3f& p_m) {
+  return OrderedJson::array({MillimetresForJson(p_m.x()), MillimetresForJson(p_m.y()), MillimetresForJson(p_m.z())});
+}
+
+OrderedJson UnitArray(const Eigen::Vector3f& v) {
+  return OrderedJson::array({FloatForJson(v.x()), FloatForJson(v.y()), FloatForJson(v.z())});
+}
+
+OrderedJson ZoneJson(const Zone& zone) {
+  OrderedJson out;
+  out["id"] = zone.id;
+  out["name"] = zone.name;
+  out["shape"] = ShapeName(zone.shape);
+  if (const auto* box = std::get_if<BoxZone>(&zone.shape)) {
+    out["min_mm"] = MillimetreArray(box->min_m);
+    out["max_mm"] = MillimetreArray(box->max_m);
+  } else if (const auto* sphere = std::get_if<SphereZone>(&zone.shape)) {
+    out["centre_mm"] = MillimetreArray(sphere->centre_m);
+    out["radius_mm"] = MillimetresForJson(sphere->radius_m);
+  } else if (const auto* sector = std::get_if<CylinderSectorZone>(&zone.shape)) {
+    out["axis_point_mm"] = MillimetreArray(sector->axis_point_m);
+    out["axis_direction"] = UnitArray(sector->axis_direction);
+    out["reference_direction"] = UnitArray(sector->reference_direction);
+    out["angle_min_rad"] = FloatForJson(sector->angle_min_rad);
+    out["angle_max_rad"] = FloatForJson(sector->angle_max_rad);
+    out["height_min_mm"] = MillimetresForJson(sector->height_min_m);
+    out["height_max_mm"] = MillimetresForJson(sector->height_max_m);
+    out["radius_min_mm"] = MillimetresForJson(sector->radius_min_m);
+    out["radius_max_mm"] = MillimetresForJson(sector->radius_max_m);
+  }
+  return out;
+}
+
+OrderedJson TrialJson(const TouchTrial& trial) {
+  OrderedJson out;
+  out["trial"] = trial.trial_index;
+  out["zone"] = trial.zone_id;
+  out["contact_model_mm"] = MillimetreArray(trial.contact_model_m);
+  out["hovers"] = trial.hovers;
+  out["start_im_id"] = trial.start_im_id;
+  out["touch_start_im_id"] = trial.touch_start_im_id;
+  out["touch_end_im_id"] = trial.touch_end_im_id;
+  out["end_im_id"] = trial.end_im_id;
+  return out;
+}
+
+OrderedJson FrameJson(const TouchTruthFrame& frame) {
+  OrderedJson out;
+  out["im_id"] = frame.im_id;
+  out["timestamp_s"] = frame.timestamp_s;
+  out["touching"] = frame.touching;
+  out["hovering"] = frame.hovering;
+  out["instructed_zone"] = frame.instructed_zone_id;
+  out["touched_zone"] = frame.touched_zone_id;
+  out["trial"] = frame.trial_index;
+  out["contact_model_mm"] = frame.contact_model_m ? MillimetreArray(*frame.contact_model_m) : OrderedJson(nullptr);
+  out["fingertip_centre_model_mm"] = MillimetreArray(frame.fingertip_centre_model_m);
+  out["fingertip_tip_model_mm"] = MillimetreArray(frame.fingertip_tip_model_m);
+  out["fingertip_centre_camera_mm"] = MillimetreArray(frame.fingertip_centre_camera_m);
+  out["fingertip_tip_camera_mm"] = MillimetreArray(frame.fingertip_tip_camera_m);
+  out["fingertip_distance_mm"] = MillimetresForJson(frame.fingertip_distance_m);
+  return out;
+}
+
+// Reading: every accessor names the field it reads in its error.
+class Fields {
+ public:
+  Fields(const fs::path& file, const json& object, std::string field) : file_(file), object_(object), field_(std::move(field)) {}
+
+  [[nodiscard]] std::string Name(const char* key) const { return field_.empty() ? key : field_ + ": " + key; }
+
+  [[nodiscard]] const json& Get(const char* key, const char* expected) const {
+    const auto it = object_.find(key);
+    if (it == object_.end()) throw FieldError(file_, Name(key), std::string("missing; expected ") + expected);
+    return *it;
+  }
+
+  [[nodiscard]] bool Bool(const char* key) const {
+    const json& value = Get(key, "true or false");
+    if (!value.is_boolean()) throw FieldError(file_, Name(key), "expected true or false");
+    return value.get<bool>();
+  }
+
+  [[nodiscard]] std::int64_t Integer(const char* key, std::int64_t min_value, std::int64_t max_value) const {
+    const std::string expected = "an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]";
+    const json& value = Get(key, expected.c_str());
+    if (!value.is_number_integer()) throw FieldError(file_, Name(key), "expected " + expected);
+    const std::int64_t number = value.is_number_unsigned() && value.get<std::uint64_t>() >
+                                                                    static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
+                                    ? std::numeric_limits<std::int64_t>::max()
+                                    : value.get<std::int64_t>();
+    if (number < min_value || number > max_value) {
+      throw FieldError(file_, Name(key), std::to_string(number) + " is out of range; expected " + expected);
+    }
+    return number;
+  }
+
+  [[nodiscard]] int Int(const char* key, int min_value, int max_value) const {
+    return static_cast<int>(Integer(key, min_value, max_value));
+  }
+
+  [[nodiscard]] double Number(const char* key, const char* unit) const {
+    const std::string expected = std::string("a finite number") + unit;
+    const json& value = Get(key, expected.c_str());
+    if (!value.is_number() || !std::isfinite(value.get<double>())) throw FieldError(file_, Name(key), "expected " + expected);
+    return value.get<double>();
+  }
+
+  [[nodiscard]] std::string String(const char* key) const {
+    const json& value = Get(key, "a string");
+    if (!value.is_string()) throw FieldError(file_, Name(key), "expected a string");
+    return value.get<std::string>();
+  }
+
+  // Three finite numbers, scaled (0.001 for mm → m).
+  [[nodiscard]] Eigen::Vector3f Vector(const char* key, double scale, const char* unit) const {
+    const std::string expected = std::string("an array of 3 finite numbers") + unit;
+    return VectorFrom(Get(key, expected.c_str()), key, scale, expected);
+  }
+
+  [[nodiscard]] Eigen::Vector3f VectorFrom(const json& value, const char* key, double scale, const std::string& expected) const {
+    if (!value.is_array() || value.size() != 3) throw FieldError(file_, Name(key), "expected " + expected);
+    Eigen::Vector3f out;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const json& element = value[i];
+      if (!element.is_number() || !std::isfinite(element.get<double>())) {
+        throw FieldError(file_, Name(key), "expected " + expected);
+      }
+      out[static_cast<Eigen::Index>(i)] = static_cast<float>(element.get<double>() * scale);
+    }
+    return out;
+  }
+
+  [[nodiscard]] const json& Array(const char* key) const {
+    const json& value = Get(key, "an array");
+    if (!value.is_array()) throw FieldError(file_, Name(key), "expected an array");
+    return value;
+  }
+
+ private:
+  const fs::path& file_;
+  const json& object_;
+  std::string field_;
+};
+
+constexpr double kMetresPerMm = 0.001;
+constexpr std::int64_t kMaxImId = std::numeric_limits<std::int64_t>::max();
+constexpr int kMaxInt = std::numeric_limits<int>::max();
+
+float Mm(const Fields& fields, const char* key) {
+  return static_cast<float>(fields.Number(key, " (mm)") * kMetresPerMm);
+}
+
+Zone ReadZone(const fs::path& file, const json& value, const std::string& field) {
+  if (!value.is_object()) throw FieldError(file, field, "expected an object with id, name and shape");
+  const Fields f(file, value, field);
+  Zone zone;
+  zone.id = f.Int("id", 0, kMaxInt);
+  zone.name = f.String("name");
+  const std::string shape = f.String("shape");
+  if (shape == "box") {
+    zone.shape = BoxZone{f.Vector("min_mm", kMetresPerMm, " (mm)"), f.Vector("max_mm", kMetresPerMm, " (mm)")};
+  } else if (shape == "sphere") {
+    zone.shape = SphereZone{f.Vector("centre_mm", kMetresPerMm, " (mm)"), Mm(f, "radius_mm")};
+  } else if (shape == "cylinder_sector") {
+    CylinderSectorZone sector;
+    sector.axis_point_m = f.Vector("axis_point_mm", kMetresPerMm, " (mm)");
+    sector.axis_direction = f.Vector("axis_direction", 1.0, " (a unit vector)");
+    sector.reference_direction = f.Vector("reference_direction", 1.0, " (a unit vector)");
+    sector.angle_min_rad = static_cast<float>(f.Number("angle_min_rad", " (rad)"));
+    sector.angle_max_rad = static_cast<float>(f.Number("angle_max_rad", " (rad)"));
+    sector.height_min_m = Mm(f, "height_min_mm");
+    sector.height_max_m = Mm(f, "height_max_mm");
+    sector.radius_min_m = Mm(f, "radius_min_mm");
+    sector.radius_max_m = Mm(f, "radius_max_mm");
+    zone.shape = sector;
+  } else {
+    throw FieldError(file, f.Name("shape"), "'" + shape + "' is not a zone shape; expected box, sphere or cylinder_sector");
+  }
+  if (auto problem = ShapeProblem(zone.shape)) throw FieldError(file, field, *problem);
+  return zone;
+}
+
+void CheckZoneId(const fs::path& file, const ZoneSet& zones, const Fields& f, const char* key, int id) {
+  if (id != kNoZone && zones.Find(id) == nullptr) {
+    throw FieldError(file, f.Name(key), std::to_string(id) + " is not a zone of this file; expected -1 or a zone id");
+  }
+}
+
+}  // namespace
+
+void WriteTouchTruth(const fs::path& file, const TouchTruth& truth) {
+  OrderedJson header;
+  header["format"] = kTouchTruthFormat;
+  header["version"] = kTouchTruthVersion;
+  header["length_unit"] = "mm";
+  header["participant"] = truth.participant;
+  header["n_zones"] = truth.n_zones;
+  header["description"] = truth.description;
+  header["finger_radius_mm"] = MillimetresForJson(truth.finger_radius_m);
+  header["hover_height_mm"] = MillimetresForJson(truth.hover_height_m);
+  // The header's keys, one per line; zones and trials one per line; frames one per line.
+  std::string text = "{\n";
+  for (const auto& [key, value] : header.items()) text += "  \"" + key + "\": " + value.dump() + ",\n";
+  const auto add_list = [&text](const char* key, const auto& items, const auto& to_json, bool last) {
+    text += "  \"";
+    text += key;
+    text += "\": [";
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      text += i == 0 ? "\n    " : ",\n    ";
+      text += to_json(items[i]).dump();
+    }
+    text += items.empty() ? "]" : "\n  ]";
+    text += last ? "\n" : ",\n";
+  };
+  add_list("zones", truth.zones.zones(), ZoneJson, false);
+  add_list("trials", truth.trials, TrialJson, false);
+  add_list("frames", truth.frames, FrameJson, true);
+  text += "}\n";
+  WriteFileAtomically(file, text, FileSync::kToDisk);
+}
+
+TouchTruth ReadTouchTruth(const fs::path& file) {
+  const json root = sequence_detail::ReadJsonFile(file);
+  if (!root.is_object()) throw FileError(file, std::string("expected a JSON object (") + kTouchTruthFormat + ")");
+  const Fields top(file, root, "");
+  const std::string format = top.String("format");
+  if (format != kTouchTruthFormat) {
+    throw FieldError(file, "format", "'" + format + "' is not touch ground truth; expected '" + kTouchTruthFormat + "'");
+  }
+  const int version = top.Int("version", 1, kMaxInt);
+  if (version > kTouchTruthVersion) {
+    throw FieldError(file, "version", std::to_string(version) + " is newer than this reader; expected at most " +
+                                          std::to_string(kTouchTruthVersion));
+  }
+  const std::string unit = top.String("length_unit");
+  if (unit != "mm") throw FieldError(file, "length_unit", "'" + unit + "'; expected mm");
+
+  TouchTruth truth;
+  truth.participant = top.Int("participant", 0, kMaxInt);
+  truth.n_zones = top.Int("n_zones", 0, kMaxInt);
+  truth.description = top.String("description");
+  truth.finger_radius_m = Mm(top, "finger_radius_mm");
+  truth.hover_height_m = Mm(top, "hover_height_mm");
+
+  const json& zones_json = top.Array("zones");
+  std::vector<Zone> zones;
+  for (std::size_t i = 0; i < zones_json.size(); ++i) {
+    zones.push_back(ReadZone(file, zones_json[i], "zones[" + std::to_string(i) + "]"));
+  }
+  try {
+    truth.zones = ZoneSet(std::move(zones));
+  } catch (const Error& error) {
+    throw FieldError(file, "zones", error.what());
+  }
+
+  const json& trials_json = top.Array("trials");
+  for (std::size_t i = 0; i < trials_json.size(); ++i) {
+    const std::string field = "trials[" + std::to_string(i) + "]";
+    if (!trials_json[i].is_object()) throw FieldError(file, field, "expected an object");
+    const Fields f(file, trials_json[i], field);
+    TouchTrial trial;
+    trial.trial_index = f.Int("trial", 0, kMaxInt);
+    trial.zone_id = f.Int("zone", kNoZone, kMaxInt);
+    CheckZoneId(file, truth.zones, f, "zone", trial.zone_id);
+    trial.contact_model_m = f.Vector("contact_model_mm", kMetresPerMm, " (mm)");
+    trial.hovers = f.Bool("hovers");
+    trial.start_im_id = f.Integer("start_im_id", 0, kMaxImId);
+    trial.touch_start_im_id = f.Integer("touch_start_im_id", trial.start_im_id, kMaxImId);
+    trial.touch_end_im_id = f.Integer("touch_end_im_id", trial.touch_start_im_id, kMaxImId);
+    trial.end_im_id = f.Integer("end_im_id", trial.touch_end_im_id, kMaxImId);
+    truth.trials.push_back(trial);
+  }
+
+  const json& frames_json = top.Array("frames");
+  truth.frames.reserve(frames_json.size());
+  for (std::size_t i = 0; i < frames_json.size(); ++i) {
+    const std::string field = "frames[" + std::to_string(i) + "]";
+    if (!frames_json[i].is_object()) throw FieldError(file, field, "expected an object");
+    const Fields f(file, frames_json[i], field);
+    TouchTruthFrame frame;
+    frame.im_id = f.Integer("im_id", 0, kMaxImId);
+    if (!truth.frames.empty() && frame.im_id <= truth.frames.back().im_id) {
+      throw FieldError(file, f.Name("im_id"), std::to_string(frame.im_id) + " is not after the previous frame's " +
+                                                 std::to_string(truth.frames.back().im_id) + "; expected increasing im_ids");
+    }
+    frame.timestamp_s = f.Number("timestamp_s", " (s)");
+    frame.touching = f.Bool("touching");
+    frame.hovering = f.Bool("hovering");
+    frame.instructed_zone_id = f.Int("instructed_zone", kNoZone, kMaxInt);
+    CheckZoneId(file, truth.zones, f, "instructed_zone", frame.instructed_zone_id);
+    frame.touched_zone_id = f.Int("touched_zone", kNoZone, kMaxInt);
+    CheckZoneId(file, truth.zones, f, "touched_zone", frame.touched_zone_id);
+    frame.trial_index = f.Int("trial", -1, kMaxInt);
+    const std::string contact_expected = "an array of 3 finite numbers (mm), or null when not touching";
+    const json& contact = f.Get("contact_model_mm", contact_expected.c_str());
+    if (!contact.is_null()) frame.contact_model_m = f.VectorFrom(contact, "contact_model_mm", kMetresPerMm, contact_expected);
+    if (frame.touching && !frame.contact_model_m) {
+      throw FieldError(file, f.Name("contact_model_mm"), "null in a touching frame; expected the contact point (mm)");
+    }
+    frame.fingertip_centre_model_m = f.Vector("fingertip_centre_model_mm", kMetresPerMm, " (mm)");
+    frame.fingertip_tip_model_m = f.Vector("fingertip_tip_model_mm", kMetresPerMm, " (mm)");
+    frame.fingertip_centre_camera_m = f.Vector("fingertip_centre_camera_mm", kMetresPerMm, " (mm)");
+    frame.fingertip_tip_camera_m = f.Vector("fingertip_tip_camera_mm", kMetresPerMm, " (mm)");
+    frame.fingertip_distance_m = Mm(f, "fingertip_distance_mm");
+    truth.frames.push_back(std::move(frame));
+  }
+  return truth;
+}
+
+}  // namespace touchtrack
