@@ -3,8 +3,18 @@
 peers measured in the same run, as medians and ratios (peer time / our time).
 
     bench/compare.py [build/release/bench/touchtrack_bench] [extra benchmark flags...]
+
+With --baseline OTHER_BINARY, compares two builds instead (say, before and after a change):
+the two binaries run alternately, --rounds times each, so that load from other work on the
+machine falls on both alike, and each benchmark's median is printed per binary as the
+median over the rounds with the spread (lowest and highest round), wall time and CPU time:
+
+    bench/compare.py --baseline build/before/bench/touchtrack_bench --rounds 5 \\
+        build/release/bench/touchtrack_bench --benchmark_filter=Simulate
 """
+import argparse
 import json
+import statistics
 import subprocess
 import sys
 
@@ -15,14 +25,50 @@ PAIRS = {
 }
 
 
-def main() -> int:
-    binary = sys.argv[1] if len(sys.argv) > 1 else "build/release/bench/touchtrack_bench"
-    command = ["taskset", "-c", "1", binary, "--benchmark_format=json", *sys.argv[2:]]
+def run(binary: str, flags: list[str]) -> dict[str, tuple[float, float]]:
+    """Benchmark name -> (median real time, median CPU time) in the benchmark's unit (ms)."""
+    command = ["taskset", "-c", "1", binary, "--benchmark_format=json", *flags]
     report = json.loads(subprocess.run(command, check=True, capture_output=True, text=True).stdout)
     medians = {}
     for entry in report["benchmarks"]:
         if entry.get("aggregate_name") == "median":
-            medians[entry["run_name"].split("/")[0]] = entry["real_time"]  # milliseconds (Unit set per benchmark)
+            name = entry["run_name"].removesuffix("/repeats:" + str(entry.get("repetitions", "")))
+            medians[name] = (entry["real_time"], entry["cpu_time"])
+    return medians
+
+
+def compare_builds(baseline: str, binary: str, rounds: int, flags: list[str]) -> int:
+    results: dict[str, dict[str, list[tuple[float, float]]]] = {baseline: {}, binary: {}}
+    for _ in range(rounds):
+        for which in (baseline, binary):
+            for name, times in run(which, flags).items():
+                results[which].setdefault(name, []).append(times)
+    names = sorted(set(results[baseline]) | set(results[binary]))
+    print(f"{'benchmark':34} {'':6} {'wall ms: median [lo, hi]':>28} {'cpu ms: median [lo, hi]':>28}")
+    for name in names:
+        for label, which in (("before", baseline), ("after", binary)):
+            rows = results[which].get(name)
+            if not rows:
+                continue
+            wall = [r[0] for r in rows]
+            cpu = [r[1] for r in rows]
+            print(f"{name:34} {label:6} {statistics.median(wall):10.3f} [{min(wall):6.3f}, {max(wall):6.3f}]"
+                  f" {statistics.median(cpu):10.3f} [{min(cpu):6.3f}, {max(cpu):6.3f}]")
+    return 0
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(add_help=True)
+    parser.add_argument("--baseline", help="another touchtrack_bench to compare with, run alternately")
+    parser.add_argument("--rounds", type=int, default=5, help="alternating runs of each binary (with --baseline)")
+    args, rest = parser.parse_known_args()
+    binary = "build/release/bench/touchtrack_bench"
+    if rest and not rest[0].startswith("-"):
+        binary = rest.pop(0)
+    if args.baseline:
+        return compare_builds(args.baseline, binary, args.rounds, rest)
+
+    medians = {name: times[0] for name, times in run(binary, rest).items()}
     print(f"{'benchmark':40} {'median ms':>10}")
     for name, time_ms in medians.items():
         print(f"{name:40} {time_ms:10.3f}")

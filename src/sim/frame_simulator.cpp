@@ -25,7 +25,8 @@ void FrameSimulator::set_light_camera_m(const Eigen::Vector3f& light_camera_m) {
 
 void FrameSimulator::SimulateInto(const std::vector<SceneObject>& objects, const std::vector<GroundPlane>& planes,
                                   std::int64_t frame_index, double timestamp_s, RgbdFrame& frame) {
-  Render(intrinsics_, objects, planes, render_, camera_view_);
+  // The projector's view first, so that the camera's (larger: depth, normals, labels,
+  // colour) is the fresher in the cache when the sensor model reads both.
   const RenderedView* projector_view = nullptr;
   if (sensor_.ir_shadow) {
     // The projector sees the same scene from its own pose: move everything into its frame.
@@ -39,9 +40,11 @@ void FrameSimulator::SimulateInto(const std::vector<SceneObject>& objects, const
       plane.d_m = plane.d_m + n_projector.dot(projector_T_camera.translation());
       plane.n_camera = n_projector;
     }
-    Render(intrinsics_, projector_objects_, projector_planes_, render_, projector_view_);
+    // Only its depth is used (the shadow test): the depth-only render, bit-identical in depth.
+    RenderDepth(intrinsics_, projector_objects_, projector_planes_, render_, projector_view_);
     projector_view = &projector_view_;
   }
+  Render(intrinsics_, objects, planes, render_, camera_view_);
   SimulateKinectInto(camera_view_, projector_view, intrinsics_, frame_index, timestamp_s, sensor_, frame);
 }
 

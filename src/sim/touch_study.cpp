@@ -27,6 +27,7 @@
 
 #include "sim/shape_checks.h"
 #include "touchtrack/core/error.h"
+#include "touchtrack/core/split_mix.h"
 #include "touchtrack/sim/static_scene.h"
 
 namespace touchtrack {
@@ -48,12 +49,7 @@ std::string Text(double value) { return sim_detail::NumberText(value); }
 void Check(bool ok, const std::string& what) { sim_detail::Require(ok, TouchStudyParams::kStage, what); }
 
 // ---- Randomness: SplitMix64 streams keyed on (seed, what), so one draw never shifts another's.
-constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
-constexpr std::uint64_t Mix64(std::uint64_t z) {
-  z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31U);
-}
+constexpr std::uint64_t kGolden = kSplitMixGamma;
 std::uint64_t StreamKey(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
   return Mix64(Mix64(seed ^ 0x70C4707C4707C470ULL) ^ Mix64(a * kGolden + b));
 }

@@ -1,6 +1,7 @@
 #include "touchtrack/sim/kinect_sensor.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -249,6 +250,44 @@ TEST(KinectSensorTest, LateralNoiseDisplacesBySigmaPixels) {
   EXPECT_NEAR(std::sqrt(sum_sq / n), expected, 0.05 * expected);
 }
 
+TEST(KinectSensorTest, LateralOffsetsAreIndependentAlongXAndY) {
+  KinectSensorParams params = KinectSensorParams::Ideal();
+  params.lateral_noise = true;
+  params.depth_unit_m = 1e-4F;
+  // Two views, depth growing by 1 mm per column in one and per row in the other: the same
+  // (seed, frame) displaces each pixel by the same (dx, dy) in both, so together they tell
+  // both offsets of every pixel.
+  RenderedView along_x = FrontoParallel(kKinect, 1.0F);
+  RenderedView along_y = FrontoParallel(kKinect, 1.0F);
+  for (int y = 0; y < kKinect.height_px; ++y) {
+    for (int x = 0; x < kKinect.width_px; ++x) {
+      along_x.depth_m[along_x.Index(x, y)] = 1.0F + 0.001F * static_cast<float>(x);
+      along_y.depth_m[along_y.Index(x, y)] = 1.0F + 0.001F * static_cast<float>(y);
+    }
+  }
+  const RgbdFrame frame_x = SimulateKinect(along_x, nullptr, kKinect, 6, 0.0, params);
+  const RgbdFrame frame_y = SimulateKinect(along_y, nullptr, kKinect, 6, 0.0, params);
+  double sum_xx = 0.0;
+  double sum_yy = 0.0;
+  double sum_xy = 0.0;
+  int n = 0;
+  for (int y = 20; y < kKinect.height_px - 20; ++y) {
+    for (int x = 20; x < kKinect.width_px - 20; ++x) {
+      const double dx = std::round((frame_x.depth.at(x, y) * 1e-4 - along_x.depth_m[along_x.Index(x, y)]) / 0.001);
+      const double dy = std::round((frame_y.depth.at(x, y) * 1e-4 - along_y.depth_m[along_y.Index(x, y)]) / 0.001);
+      sum_xx += dx * dx;
+      sum_yy += dy * dy;
+      sum_xy += dx * dy;
+      ++n;
+    }
+  }
+  const double sigma = params.lateral_sigma_px;
+  const double expected = std::sqrt(sigma * sigma + 1.0 / 12.0);  // round(N(0, σ))
+  EXPECT_NEAR(std::sqrt(sum_xx / n), expected, 0.05 * expected);
+  EXPECT_NEAR(std::sqrt(sum_yy / n), expected, 0.05 * expected);
+  EXPECT_LT(std::abs(sum_xy / std::sqrt(sum_xx * sum_yy)), 0.01);  // uncorrelated
+}
+
 TEST(KinectSensorTest, IrShadowFallsOnTheBackgroundAwayFromTheProjector) {
   KinectSensorParams params = KinectSensorParams::Ideal();
   params.ir_shadow = true;
@@ -474,6 +513,33 @@ TEST(KinectSensorTest, ColourNoiseHasColorSigma) {
   const double sigma = std::sqrt(sum_sq / static_cast<double>(frame.color.size()));
   const double expected = std::sqrt(params.color_sigma * params.color_sigma + 1.0 / 12.0);  // rounded to integers
   EXPECT_NEAR(sigma, expected, 0.03 * expected);
+}
+
+TEST(KinectSensorTest, ColourNoiseChannelsAreUncorrelatedAndCentred) {
+  KinectSensorParams params = KinectSensorParams::Ideal();
+  params.color_noise = true;
+  params.color_sigma = 6.0F;
+  const RenderedView view = FrontoParallel(kKinect, 1.0F);  // colour (100, 120, 140)
+  const RgbdFrame frame = SimulateKinect(view, nullptr, kKinect, 8, 0.0, params);
+  std::array<double, 3> sum{};
+  std::array<double, 3> sum_sq{};
+  std::array<double, 3> sum_cross{};  // rg, gb, br
+  for (const Rgb8& c : frame.color.pixels) {
+    const std::array<double, 3> e{c.r - 100.0, c.g - 120.0, c.b - 140.0};
+    for (std::size_t k = 0; k < 3; ++k) {
+      sum[k] += e[k];
+      sum_sq[k] += e[k] * e[k];
+      sum_cross[k] += e[k] * e[(k + 1) % 3];
+    }
+  }
+  const auto n = static_cast<double>(frame.color.size());
+  const double expected = std::sqrt(params.color_sigma * params.color_sigma + 1.0 / 12.0);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(sum[k] / n, 0.0, 0.02) << "channel " << k;
+    EXPECT_NEAR(std::sqrt(sum_sq[k] / n), expected, 0.03 * expected) << "channel " << k;
+    const double r = sum_cross[k] / std::sqrt(sum_sq[k] * sum_sq[(k + 1) % 3]);
+    EXPECT_LT(std::abs(r), 0.015) << "channels " << k << " and " << (k + 1) % 3;
+  }
 }
 
 TEST(KinectSensorTest, IrShadowWithoutAProjectorViewIsAnError) {

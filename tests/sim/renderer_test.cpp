@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -512,6 +513,42 @@ TEST(RendererTest, VertexNormalsAreInterpolatedAndFaceTheCamera) {
     }
   }
   EXPECT_GT(n_hits, 1000);
+}
+
+TEST(RendererTest, DepthOnlyRenderEqualsTheFullRendersDepth) {
+  const CameraIntrinsics intrinsics = CameraIntrinsics::KinectV1();
+  const Mesh mug = MakeMug();
+  // A triangle through the near plane (clipped), the mug, a table and a wall.
+  const Mesh clipped = TriangleMesh({std::array{Eigen::Vector3f(-0.3F, 0.1F, 0.02F), Eigen::Vector3f(0.3F, 0.1F, 0.9F),
+                                                Eigen::Vector3f(0.0F, 0.3F, 0.9F)}});
+  GroundPlane table;  // below the mug, not in the top rows
+  table.n_camera = Eigen::Vector3f(0.0F, -0.9F, -0.3F).normalized();
+  table.d_m = -0.5F;
+  GroundPlane wall;  // x + 0.2 z = 0.3: in front of the camera right of x = −0.2 z only
+  wall.n_camera = Eigen::Vector3f(1.0F, 0.0F, 0.2F);
+  wall.d_m = 0.3F;
+  wall.label = -3;
+  const std::vector<SceneObject> objects{Object(mug, 1, MugPose(0.35F, 0.5F, {0.0F, 0.05F, 0.7F})), Object(clipped, 2)};
+  const std::vector<GroundPlane> planes{table, wall};
+  RenderedView full;
+  Render(intrinsics, objects, planes, RenderParams{}, full);
+  RenderedView depth_only = full;  // reused: stale attributes must go, depth must be rewritten
+  std::fill(depth_only.depth_m.begin(), depth_only.depth_m.end(), 7.0F);
+  RenderDepth(intrinsics, objects, planes, RenderParams{}, depth_only);
+  EXPECT_EQ(depth_only.width_px, intrinsics.width_px);
+  EXPECT_EQ(depth_only.height_px, intrinsics.height_px);
+  EXPECT_EQ(depth_only.depth_m, full.depth_m);  // bit for bit
+  EXPECT_TRUE(depth_only.normals_camera.empty());
+  EXPECT_TRUE(depth_only.labels.empty());
+  EXPECT_TRUE(depth_only.color.empty());
+  // Every kind of pixel is there: mug, clipped triangle, both planes, nothing.
+  std::set<std::int32_t> labels(full.labels.begin(), full.labels.end());
+  EXPECT_EQ(labels, (std::set<std::int32_t>{-3, -2, -1, 1, 2}));
+  // A full render into the depth-only view gives the full view again.
+  Render(intrinsics, objects, planes, RenderParams{}, depth_only);
+  EXPECT_EQ(depth_only.labels, full.labels);
+  EXPECT_EQ(depth_only.normals_camera, full.normals_camera);
+  EXPECT_EQ(depth_only.color, full.color);
 }
 
 TEST(RendererTest, RejectsNullMeshesBadFaceIndicesAndBadIntrinsics) {

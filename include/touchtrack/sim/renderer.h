@@ -92,4 +92,10 @@ struct RenderedView {
 void Render(const CameraIntrinsics& intrinsics, const std::vector<SceneObject>& objects,
             const std::vector<GroundPlane>& planes, const RenderParams& params, RenderedView& view);
 
+// The same scene, depth only: view.depth_m equals Render's pixel for pixel; normals_camera,
+// labels and color are left empty. For views whose depth alone is used (the IR
+// projector's, for the shadow test).
+void RenderDepth(const CameraIntrinsics& intrinsics, const std::vector<SceneObject>& objects,
+                 const std::vector<GroundPlane>& planes, const RenderParams& params, RenderedView& view);
+
 }  // namespace touchtrack
