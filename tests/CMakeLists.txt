@@ -20,6 +20,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(scene)
+add_subdirectory(detect)
 add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(track)

@@ -1,2 +1,2 @@
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-touchtrack_add_test(scene_tests SOURCES ${TEST_SOURCES} DEPS touchtrack::io touchtrack::scene touchtrack::core)
+touchtrack_add_test(scene_tests SOURCES ${TEST_SOURCES} DEPS touchtrack::sim touchtrack::io touchtrack::scene touchtrack::core)

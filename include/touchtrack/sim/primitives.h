@@ -13,4 +13,9 @@ namespace touchtrack {
 // a size that is not positive.
 [[nodiscard]] Mesh MakeBox(const Eigen::Vector3f& size_m, Rgb8 color);
 
+// A closed cylinder (a can, a bottle) of `radius_m` and `height_m` standing on z = 0,
+// centred on the z axis: smooth sides of `n_segments` facets, flat caps, one colour.
+// Throws Error for a size that is not positive or fewer than 3 segments.
+[[nodiscard]] Mesh MakeCylinder(float radius_m, float height_m, Rgb8 color, int n_segments = 32);
+
 }  // namespace touchtrack

@@ -1,0 +1,235 @@
+#include "touchtrack/detect/detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "detect_scenes.h"
+#include "touchtrack/core/error.h"
+#include "touchtrack/scene/unproject.h"
+#include "touchtrack/sim/frame_simulator.h"
+#include "touchtrack/sim/procedural_duck.h"
+#include "touchtrack/sim/procedural_mug.h"
+#include "touchtrack/sim/static_scene.h"
+
+namespace touchtrack {
+namespace {
+
+struct Models {
+  Mesh mug = MakeMug();
+  Mesh duck = MakeDuck();
+  PreparedModel mug_model = Prepare(mug);
+  PreparedModel duck_model = Prepare(duck);
+};
+const Models& SharedModels() {
+  static const Models models;
+  return models;
+}
+
+// The mug alone on a table (the static scene), through the ideal or the full sensor.
+struct Still {
+  StaticScene scene;
+  RgbdFrame frame;
+};
+Still MugOnTable(bool full_sensor, float distance_m = 0.9F, float yaw_deg = 40.0F) {  // 40°: the handle behind
+  const Models& models = SharedModels();
+  StaticSceneParams params;
+  params.distance_m = distance_m;
+  params.yaw_deg = yaw_deg;
+  Still still;
+  still.scene = MakeStaticScene(models.mug, params);
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{},
+                           full_sensor ? KinectSensorParams{} : KinectSensorParams::Ideal());
+  still.frame = simulator.Simulate({SceneObject{&models.mug, still.scene.camera_T_model, Rgb8{25, 40, 110}, 1}},
+                                   {still.scene.table}, 0, 0.0);
+  return still;
+}
+
+TEST(DetectorTest, FindsTheMugOnATableWithTheIdealSensor) {
+  const Models& models = SharedModels();
+  const Still still = MugOnTable(false);
+  const DetectResult result = Detect(models.mug_model, still.frame, std::nullopt);
+  ASSERT_TRUE(result.valid) << result.reason;
+  const DetectInstance& best = result.instances.front();
+  // ADD-S within 8 mm (10 % of the diameter is 12). Not ADD: with the handle mostly behind
+  // the cup, as here, a turn about its axis scores about as well.
+  EXPECT_LT(testing::AddSError(models.mug.vertices, best.camera_T_model, still.scene.camera_T_model), 0.008F);
+  EXPECT_GE(best.score, DetectParams{}.acceptance_score);
+  EXPECT_NEAR(best.score, best.support - best.penalty - best.contour_penalty - best.unexplained, 1e-4F);
+  EXPECT_GT(best.support, 0.6F);
+  EXPECT_LT(best.penalty, 0.15F);
+  EXPECT_GT(best.icp_iterations, 0);
+  // The fitted ground plane is the table.
+  ASSERT_TRUE(result.has_ground_plane);
+  EXPECT_GT(result.ground_plane.n_camera.dot(still.scene.table.n_camera), 0.999F);
+  // Counts and timings are filled in.
+  EXPECT_GT(result.n_scene_points, result.n_candidate_points);
+  EXPECT_GT(result.n_cells, 100U);
+  EXPECT_GT(result.n_iterations, 0);
+  EXPECT_LE(result.n_iterations, result.n_iterations_planned);
+  EXPECT_GT(result.n_hypotheses, 0U);
+  EXPECT_GT(result.timings.total_s, 0.0);
+  EXPECT_GE(result.timings.total_s, result.timings.search_s + result.timings.refine_s);
+}
+
+TEST(DetectorTest, FindsTheTurnAboutTheAxisWhenTheHandleFacesTheCamera) {
+  const Models& models = SharedModels();
+  for (const float yaw_deg : {-140.0F, -40.0F}) {  // the handle towards the camera's side
+    const Still still = MugOnTable(false, 0.9F, yaw_deg);
+    const DetectResult result = Detect(models.mug_model, still.frame, std::nullopt);
+    ASSERT_TRUE(result.valid) << result.reason;
+    EXPECT_LT(testing::AddError(models.mug.vertices, result.instances.front().camera_T_model, still.scene.camera_T_model),
+              0.003F)
+        << "yaw " << yaw_deg;
+  }
+}
+
+TEST(DetectorTest, SameSeedSamePoseAndABufferReusingDetectorAgrees) {
+  const Models& models = SharedModels();
+  const Still a = MugOnTable(true, 1.2F, 10.0F);
+  const Still b = MugOnTable(true, 0.7F, 200.0F);
+  const DetectResult first = Detect(models.mug_model, a.frame, std::nullopt);
+  const DetectResult again = Detect(models.mug_model, a.frame, std::nullopt);
+  ASSERT_TRUE(first.valid) << first.reason;
+  ASSERT_TRUE(again.valid);
+  EXPECT_TRUE(first.instances.front().camera_T_model.matrix() == again.instances.front().camera_T_model.matrix());
+  EXPECT_EQ(first.instances.front().score, again.instances.front().score);
+  EXPECT_EQ(first.n_hypotheses, again.n_hypotheses);
+  // One detector across frames (its buffers reused) gives what a fresh one gives.
+  Detector detector(models.mug_model, DetectParams{});
+  (void)detector.Detect(a.frame);
+  const DetectResult on_b = detector.Detect(b.frame);
+  const DetectResult on_a = detector.Detect(a.frame);
+  ASSERT_TRUE(on_a.valid);
+  EXPECT_TRUE(on_a.instances.front().camera_T_model.matrix() == first.instances.front().camera_T_model.matrix());
+  EXPECT_TRUE(on_b.valid) << on_b.reason;
+  // Another seed searches differently but finds the same mug.
+  DetectParams other;
+  other.seed = 7;
+  const DetectResult seven = Detect(models.mug_model, a.frame, std::nullopt, other);
+  ASSERT_TRUE(seven.valid) << seven.reason;
+  EXPECT_LT(testing::AddSError(models.mug.vertices, seven.instances.front().camera_T_model, a.scene.camera_T_model),
+            0.1F * models.mug_model.diameter_m);
+}
+
+TEST(DetectorTest, AcceptsAGivenPlaneAndAPointCloud) {
+  const Models& models = SharedModels();
+  const Still still = MugOnTable(true);
+  const Plane table{still.scene.table.n_camera, still.scene.table.d_m};
+  const float limit = 0.1F * models.mug_model.diameter_m;
+  DetectParams no_fit;
+  no_fit.fit_ground_plane = false;
+  const DetectResult given = Detect(models.mug_model, still.frame, table, no_fit);
+  ASSERT_TRUE(given.valid) << given.reason;
+  EXPECT_EQ(given.ground_plane.d_m, table.d_m);
+  EXPECT_LT(testing::AddSError(models.mug.vertices, given.instances.front().camera_T_model, still.scene.camera_T_model), limit);
+  // The unprojected cloud, with its pixel indices and without (then projected).
+  PointCloud cloud = Unproject(still.frame).cloud_camera;
+  const DetectResult organised = Detect(models.mug_model, cloud, still.frame.intrinsics, table);
+  ASSERT_TRUE(organised.valid) << organised.reason;
+  EXPECT_LT(testing::AddSError(models.mug.vertices, organised.instances.front().camera_T_model, still.scene.camera_T_model),
+            limit);
+  cloud.pixel_index.clear();
+  cloud.normals.clear();
+  const DetectResult projected = Detect(models.mug_model, cloud, still.frame.intrinsics, table);
+  ASSERT_TRUE(projected.valid) << projected.reason;
+  EXPECT_LT(testing::AddSError(models.mug.vertices, projected.instances.front().camera_T_model, still.scene.camera_T_model),
+            limit);
+}
+
+TEST(DetectorTest, ReturnsEveryInstanceRanked) {
+  // Two mugs 25 cm apart on the table; no early stop, so the search sees both.
+  const Models& models = SharedModels();
+  const Still still = MugOnTable(true, 0.9F, 40.0F);
+  const Pose world_T_camera = still.scene.world_T_camera;
+  Pose world_T_second = Pose::Identity();
+  world_T_second.linear() = Eigen::AngleAxisf(2.0F, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  world_T_second.translation() = Eigen::Vector3f(0.25F, 0.05F, 0.0F);
+  const Pose camera_T_second = world_T_camera.inverse() * world_T_second;
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  const RgbdFrame frame = simulator.Simulate({SceneObject{&models.mug, still.scene.camera_T_model, Rgb8{25, 40, 110}, 1},
+                                              SceneObject{&models.mug, camera_T_second, Rgb8{25, 40, 110}, 2}},
+                                             {still.scene.table}, 0, 0.0);
+  DetectParams params;
+  params.early_stop_score = 2.0F;  // never
+  const DetectResult result = Detect(models.mug_model, frame, std::nullopt, params);
+  ASSERT_TRUE(result.valid) << result.reason;
+  ASSERT_EQ(result.instances.size(), 2U);
+  EXPECT_GE(result.instances[0].score, result.instances[1].score);
+  const float limit = 0.1F * models.mug_model.diameter_m;
+  int n_first = 0;
+  int n_second = 0;
+  for (const DetectInstance& instance : result.instances) {
+    n_first += static_cast<int>(testing::AddSError(models.mug.vertices, instance.camera_T_model, still.scene.camera_T_model) < limit);
+    n_second += static_cast<int>(testing::AddSError(models.mug.vertices, instance.camera_T_model, camera_T_second) < limit);
+  }
+  EXPECT_EQ(n_first, 1);
+  EXPECT_EQ(n_second, 1);
+}
+
+TEST(DetectorTest, NothingToFindIsNotValidWithTheReason) {
+  const Models& models = SharedModels();
+  Detector detector(models.mug_model, DetectParams{});
+  // No depth image at all.
+  EXPECT_EQ(detector.Detect(RgbdFrame{}).reason, "the frame has no depth image");
+  // A depth image without a single measurement.
+  RgbdFrame dark;
+  dark.depth = DepthImage(640, 480);
+  const DetectResult no_depth = detector.Detect(dark);
+  EXPECT_FALSE(no_depth.valid);
+  EXPECT_EQ(no_depth.reason, "no depth in range [0.400000, 4.000000] m");
+  EXPECT_TRUE(no_depth.instances.empty());
+  // The table alone: nothing above the ground plane.
+  StaticSceneParams params;
+  const StaticScene scene = MakeStaticScene(models.mug, params);
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  const DetectResult table_only = detector.Detect(simulator.Simulate({}, {scene.table}, 0, 0.0));
+  EXPECT_FALSE(table_only.valid);
+  EXPECT_TRUE(table_only.has_ground_plane);
+  EXPECT_NE(table_only.reason.find("occupied cells above the ground plane; expected at least 20 (min_scene_cells)"),
+            std::string::npos)
+      << table_only.reason;
+  // An empty cloud.
+  EXPECT_FALSE(detector.Detect(PointCloud{}, CameraIntrinsics::KinectV1()).valid);
+}
+
+TEST(DetectorTest, DepthThatDoesNotMatchItsIntrinsicsIsAnError) {
+  const Models& models = SharedModels();
+  RgbdFrame frame;
+  frame.depth = DepthImage(320, 240);
+  try {
+    (void)Detect(models.mug_model, frame, std::nullopt);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "detect: the depth image is 320x240 but the intrinsics are for 640x480; expected the intrinsics of the "
+              "depth image");
+  }
+}
+
+TEST(DetectorTest, ContradictoryParametersAndAnUnpreparedModelAreErrors) {
+  const Models& models = SharedModels();
+  DetectParams params;
+  params.min_depth_m = 2.0F;
+  params.max_depth_m = 1.0F;
+  try {
+    Detector detector(models.mug_model, params);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "detect: min_depth_m 2.000000 is not below max_depth_m 1.000000");
+  }
+  try {
+    Detector detector(PreparedModel{}, DetectParams{});
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "detect: the model is not prepared; expected a model from Prepare or LoadPreparedModel");
+  }
+}
+
+}  // namespace
+}  // namespace touchtrack
