@@ -19,4 +19,7 @@ void AddSimulateCommand(CLI::App& app);
 // `touchtrack eval --estimate E --truth T [--align PAIRS]`: tracking error (thesis chapter 4).
 void AddEvalCommand(CLI::App& app);
 
+// `touchtrack detect --model M --input SRC`: the object's pose in depth frames (initial pose).
+void AddDetectCommand(CLI::App& app);
+
 }  // namespace touchtrack::app

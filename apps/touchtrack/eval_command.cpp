@@ -17,11 +17,9 @@
 #include "touchtrack/eval/pose_matching.h"
 #include "touchtrack/eval/tracking_error.h"
 #include "touchtrack/io/atomic_file.h"
-#include "touchtrack/io/model_loader.h"
 #include "touchtrack/io/sequence.h"
 #include "touchtrack/io/trajectory.h"
-#include "touchtrack/sim/procedural_duck.h"
-#include "touchtrack/sim/procedural_mug.h"
+#include "touchtrack/model_argument.h"
 
 namespace touchtrack::app {
 namespace {
@@ -57,12 +55,6 @@ std::vector<TimedPose> ReadBopTruthMm(const std::filesystem::path& folder, int& 
 
 nlohmann::json StatsJson(const ErrorStats& s) {
   return {{"mean_abs", s.mean_abs}, {"sd_abs", s.sd_abs}, {"max_abs", s.max_abs}, {"accuracy_eq_4_1", s.accuracy}, {"n", s.n}};
-}
-
-Mesh LoadEvalModel(const std::string& model) {
-  if (model == "mug") return MakeMug();
-  if (model == "duck") return MakeDuck();
-  return LoadModel(model).mesh;
 }
 
 }  // namespace
@@ -147,7 +139,7 @@ void AddEvalCommand(CLI::App& app) {
                              {"angle_deg", StatsJson(summary.angle_deg)}};
     if (alignment) report["alignment_rms_residual_mm"] = alignment->rms_residual;
     if (!o->model.empty()) {
-      const Mesh mesh = LoadEvalModel(o->model);
+      const Mesh mesh = LoadModelArgument(o->model).mesh;
       std::vector<Eigen::Vector3d> points_mm;
       for (const Eigen::Vector3f& v : mesh.vertices) points_mm.push_back(1000.0 * v.cast<double>());
       const ModelDistance distance(points_mm);

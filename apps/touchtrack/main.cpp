@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   touchtrack::app::AddParamsCommand(app);
   touchtrack::app::AddGenerateCommand(app);
   touchtrack::app::AddSimulateCommand(app);
+  touchtrack::app::AddDetectCommand(app);
   touchtrack::app::AddEvalCommand(app);
   try {
     app.parse(argc, argv);

@@ -8,6 +8,9 @@
 #include "touchtrack/commands.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/core/params.h"
+#include "touchtrack/detect/detector.h"
+#include "touchtrack/detect/object_model.h"
+#include "touchtrack/scene/ground_plane.h"
 #include "touchtrack/scene/normal_estimation.h"
 #include "touchtrack/scene/unproject.h"
 #include "touchtrack/sim/hand_model.h"
@@ -18,6 +21,7 @@
 #include "touchtrack/sim/static_scene.h"
 #include "touchtrack/sim/stress_scenarios.h"
 #include "touchtrack/sim/touch_study.h"
+#include "touchtrack/track/icp.h"
 #include "touchtrack/sim/track_study.h"
 
 namespace touchtrack::app {
@@ -31,6 +35,11 @@ std::vector<ParamInfo> AllParams() {
   };
   append(DescribeParams<UnprojectParams>());
   append(DescribeParams<PcaNormalParams>());
+  append(DescribeParams<PlaneFromPixelsParams>());
+  append(DescribeParams<GroundPlaneParams>());
+  append(DescribeParams<PrepareParams>());
+  append(DescribeParams<DetectParams>());
+  append(DescribeParams<IcpParams>());
   append(DescribeParams<MugParams>());
   append(DescribeParams<DuckParams>());
   append(DescribeParams<HandParams>());

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "touchtrack/sim/renderer.h"
 
 namespace touchtrack::app {
 namespace {
@@ -50,6 +54,60 @@ ColorImage ContactSheet(const std::vector<RgbdFrame>& frames, float near_m, floa
     PasteHalf(FalseColorDepth(frame, near_m, far_m), sheet, cell_w, y0);
   }
   return sheet;
+}
+
+DepthRange PreviewDepthRange(const RgbdFrame& frame) {
+  std::vector<std::uint16_t> valid;
+  for (const std::uint16_t raw : frame.depth.pixels) {
+    if (raw != 0) valid.push_back(raw);
+  }
+  if (valid.empty()) valid.push_back(1);
+  std::sort(valid.begin(), valid.end());
+  const float lowest = valid[valid.size() / 100];
+  const float highest = std::min<float>(valid[valid.size() - 1 - valid.size() / 100],
+                                        std::max<float>(lowest + 1.0F, 4.0F / frame.depth_unit_m));
+  return {lowest * frame.depth_unit_m, highest * frame.depth_unit_m};
+}
+
+ColorImage FramePicture(const RgbdFrame& frame) {
+  if (frame.HasColor()) return frame.color;
+  const DepthRange range = PreviewDepthRange(frame);
+  return FalseColorDepth(frame, range.near_m, range.far_m);
+}
+
+void DrawModel(ColorImage& out, const CameraIntrinsics& intrinsics, const Mesh& mesh, const Pose& camera_T_model,
+               Rgb8 color) {
+  constexpr int kLabel = 1;
+  RenderedView view;
+  if (mesh.HasFaces()) {
+    Render(intrinsics, {SceneObject{&mesh, camera_T_model, color, kLabel}}, {}, RenderParams{}, view);
+  } else {  // a scan: its points, each on its pixel
+    view.width_px = intrinsics.width_px;
+    view.height_px = intrinsics.height_px;
+    view.labels.assign(static_cast<std::size_t>(view.width_px) * static_cast<std::size_t>(view.height_px), 0);
+    for (const Eigen::Vector3f& p_model : mesh.vertices) {
+      const Eigen::Vector3f p = camera_T_model * p_model;
+      if (!(p.z() > 0.0F)) continue;
+      const auto x = static_cast<int>(std::lround(intrinsics.fx_px * p.x() / p.z() + intrinsics.cx_px));
+      const auto y = static_cast<int>(std::lround(intrinsics.fy_px * p.y() / p.z() + intrinsics.cy_px));
+      if (x >= 0 && y >= 0 && x < view.width_px && y < view.height_px) view.labels[view.Index(x, y)] = kLabel;
+    }
+  }
+  const auto inside = [&view](int x, int y) {
+    return x >= 0 && y >= 0 && x < view.width_px && y < view.height_px && view.labels[view.Index(x, y)] == kLabel;
+  };
+  const auto blend = [](std::uint8_t a, std::uint8_t b, int weight_b) {
+    return static_cast<std::uint8_t>((a * (4 - weight_b) + b * weight_b) / 4);
+  };
+  for (int y = 0; y < std::min(out.height, view.height_px); ++y) {
+    for (int x = 0; x < std::min(out.width, view.width_px); ++x) {
+      if (!inside(x, y)) continue;
+      const bool edge = !inside(x - 1, y) || !inside(x + 1, y) || !inside(x, y - 1) || !inside(x, y + 1);
+      Rgb8& pixel = out.at(x, y);
+      const int weight = edge ? 4 : 2;  // the outline solid, the inside half tinted
+      pixel = Rgb8{blend(pixel.r, color.r, weight), blend(pixel.g, color.g, weight), blend(pixel.b, color.b, weight)};
+    }
+  }
 }
 
 }  // namespace touchtrack::app

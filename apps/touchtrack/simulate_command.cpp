@@ -189,20 +189,8 @@ void AddSimulateCommand(CLI::App& app) {
     }
     const ScenarioWriteResult result = WriteScenario(*scenario, output, write);
     if (!options->preview.empty()) {
-      // The colour ramp spans the first frame's depths from the 1st to the 99th percentile,
-      // and no farther than the Kinect's 4 m (an ideal sensor sees the floor to the horizon).
-      std::vector<std::uint16_t> valid;
-      for (std::uint16_t raw : preview_frames.front().depth.pixels) {
-        if (raw != 0) valid.push_back(raw);
-      }
-      if (valid.empty()) valid.push_back(1);
-      std::sort(valid.begin(), valid.end());
-      const std::uint16_t lowest = valid[valid.size() / 100];
-      const float unit_m = preview_frames.front().depth_unit_m;
-      const auto highest = static_cast<std::uint16_t>(
-          std::min<float>(valid[valid.size() - 1 - valid.size() / 100], std::max<float>(lowest + 1.0F, 4.0F / unit_m)));
-      SaveColorPng(options->preview, ContactSheet(preview_frames, static_cast<float>(lowest) * unit_m,
-                                                  static_cast<float>(highest) * unit_m));
+      const DepthRange range = PreviewDepthRange(preview_frames.front());  // the first frame's, for all
+      SaveColorPng(options->preview, ContactSheet(preview_frames, range.near_m, range.far_m));
     }
     std::printf("wrote %zu frames of '%s' in %zu scene%s to %s (models/, test/), %.1f ms a frame with writing\n",
                 result.n_frames, options->scenario.c_str(), result.n_scenes, result.n_scenes == 1 ? "" : "s",

@@ -570,26 +570,33 @@ struct Detector::Impl {
     return pose;
   }
 
-  // The other side of verification: of the scene's cells within the model's bounding sphere
-  // at this pose, the share the model does not explain (farther from its surface than the
-  // depth tolerance): the real handle where the hypothesis has none, the rest of a box a
-  // mug was laid into.
+  // The other side of verification: of the scene's cells within the model's bounding box
+  // at this pose (grown by unexplained_margin_ratio × diameter), the share the model does
+  // not explain (farther from its surface than the depth tolerance): the real handle where
+  // the hypothesis has none, the rest of a box a mug was laid into. The box, not the
+  // bounding sphere: an elongated object's sphere holds its neighbours.
   [[nodiscard]] float Unexplained(const Pose& camera_T_model) const {
     if (cell_tree == nullptr) return 0.0F;
-    const std::vector<Neighbor> near = cell_tree->WithinRadius(camera_T_model * model->center_model, model->radius_m);
-    if (near.empty()) return 0.0F;
+    const float margin_m = params.unexplained_margin_ratio * model->diameter_m;
+    const std::vector<Neighbor> near =
+        cell_tree->WithinRadius(camera_T_model * model->center_model, model->radius_m + margin_m);
     const Pose model_T_camera = camera_T_model.inverse();
+    const Eigen::Vector3f box_min = model->box_min_model.array() - margin_m;
+    const Eigen::Vector3f box_max = model->box_max_model.array() + margin_m;
+    int n_near = 0;
     int n_unexplained = 0;
     for (const Neighbor& nb : near) {
       const Eigen::Vector3f& q = cell_points[nb.index];
       const Eigen::Vector3f q_model = model_T_camera * q;
+      if ((q_model.array() < box_min.array()).any() || (q_model.array() > box_max.array()).any()) continue;
+      ++n_near;
       float distance = model->SurfaceDistanceM(q_model);
       if (!std::isfinite(distance)) {  // outside the box: at least as far as the box
         distance = (q_model - q_model.cwiseMax(model->box_min_model).cwiseMin(model->box_max_model)).norm();
       }
       n_unexplained += static_cast<int>(distance > Tolerance(q.z()));
     }
-    return static_cast<float>(n_unexplained) / static_cast<float>(near.size());
+    return n_near == 0 ? 0.0F : static_cast<float>(n_unexplained) / static_cast<float>(n_near);
   }
 
   // A candidate refined by ICP and verified without slack (the raw pose is kept when ICP

@@ -671,7 +671,10 @@ PreparedModel Prepare(const Mesh& mesh, const PrepareParams& params) {
   std::vector<std::uint64_t> seen_by;  // n_words per kept sample
   for (std::size_t i = 0; i < n_all; ++i) {
     bool any = false;
-    for (std::size_t v = 0; v < n_views && !any; ++v) any = visible[v * n_all + i] == 2;
+    // A scan's points were measured from outside, with noise the face-on test would take for
+    // a surface hidden just under another: any view seeing it keeps a point of a scan.
+    const std::uint8_t keep_level = mesh.HasFaces() ? 2 : 1;
+    for (std::size_t v = 0; v < n_views && !any; ++v) any = visible[v * n_all + i] >= keep_level;
     if (!any) continue;
     new_index[i] = static_cast<std::uint32_t>(model.points_model.size());
     model.points_model.push_back(samples[i].p);

@@ -9,36 +9,20 @@
 
 #include <gtest/gtest.h>
 
+#include "run_touchtrack.h"
 #include "test_paths.h"
 #include "touchtrack/io/sequence.h"
 
 namespace touchtrack {
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
+using testing::CommandRun;
+using testing::ReadFile;
 
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// Runs touchtrack with `arguments` (already shell-quoted where needed).
+// Runs touchtrack with `arguments` in this test's own folder.
 CommandRun RunTouchtrack(const std::string& arguments) {
-  // One folder per test: ctest runs tests in parallel processes.
   const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = testing::ScratchDir(std::string("cli-") + test->name());
-  const std::string command = std::string("'") + TOUCHTRACK_EXECUTABLE + "' " + arguments + " >'" +
-                              (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
-  const int status = std::system(command.c_str());
-  CommandRun run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = ReadFile(dir / "out");
-  run.err = ReadFile(dir / "err");
-  return run;
+  return testing::RunTouchtrack(arguments, testing::ScratchDir(std::string("cli-") + test->name()));
 }
 
 TEST(CliTest, InfoDescribesTheBuiltInMug) {

@@ -88,7 +88,8 @@ struct DetectParams {
                                            //   out); nearer, it envelops the model: unexplained
   float max_occluded_share = 0.5F;         // at most this share of the visible points is left out as occluded
   float unexplained_weight = 1.0F;         // refined scores −= this × share of the scene's cells in the model's
-                                           //   bounding sphere it does not explain
+                                           //   bounding box (grown by the next) it does not explain
+  float unexplained_margin_ratio = 0.1F;   //   × diameter
   float contour_weight = 1.0F;             // score −= this × share of silhouette probes on a continuing surface
   float min_visible_share = 0.8F;          // shares are of at least this × the typical view's visible points
   int n_quick_points = 24;                 // first test of a hypothesis on this many points (depth only)
@@ -172,6 +173,8 @@ struct DetectParams {
       "most of the visible model left out as occluded: higher finds more occluded objects, admits hiding fakes");
     v("unexplained_weight", unexplained_weight, ParamRange{0.0, 20.0},
       "weight of the scene's cells near the model that it does not explain (refined scores only)");
+    v("unexplained_margin_ratio", unexplained_margin_ratio, ParamRange{0.0, 2.0},
+      "the unexplained cells are those in the model's bounding box grown by this × diameter");
     v("contour_weight", contour_weight, ParamRange{0.0, 20.0},
       "weight of silhouette violations (a surface continuing past the model's outline) in the score");
     v("min_visible_share", min_visible_share, ParamRange{0.0, 2.0},

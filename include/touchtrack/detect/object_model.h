@@ -165,8 +165,9 @@ struct PreparedModel {
 // The fingerprint Prepare would give `mesh` with `params` (FNV-1a of both and the format version).
 [[nodiscard]] std::uint64_t ModelFingerprint(const Mesh& mesh, const PrepareParams& params);
 
-// Version of the binary cache format; a file of another version is stale.
-inline constexpr std::uint32_t kPreparedModelFormatVersion = 1;
+// Version of the binary cache format and of what Prepare computes (raise it when either
+// changes); a file of another version is stale.
+inline constexpr std::uint32_t kPreparedModelFormatVersion = 2;
 
 // Writes `model` to `path` (binary: magic, version, fingerprint, every field). Throws
 // FileError when the file cannot be written.

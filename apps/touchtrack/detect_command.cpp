@@ -1,0 +1,280 @@
+// `touchtrack detect --model M --input SRC [--frame N|--all-frames] [--plane auto|none|PIXELS]
+// [--preview out.png] [--bop-csv FILE] [--json FILE]`: finds the object in depth frames
+// (detect/detector.h) and prints each pose in the output space with its score.
+#include <algorithm>
+#include <cinttypes>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "touchtrack/commands.h"
+#include "touchtrack/core/error.h"
+#include "touchtrack/detect/detector.h"
+#include "touchtrack/detect/object_model.h"
+#include "touchtrack/io/atomic_file.h"
+#include "touchtrack/io/image_file.h"
+#include "touchtrack/io/sequence.h"
+#include "touchtrack/model_argument.h"
+#include "touchtrack/param_settings.h"
+#include "touchtrack/preview.h"
+#include "touchtrack/scene/ground_plane.h"
+#include "touchtrack/scene/output_space.h"
+
+namespace touchtrack::app {
+namespace {
+
+struct Options {
+  std::string model;
+  std::string input;
+  std::optional<std::int64_t> frame_id;
+  bool all_frames = false;
+  std::string plane = "auto";
+  std::string preview;
+  std::string bop_csv;
+  std::string json;
+  std::string space = "thesis";
+  std::string cache_dir;
+  bool no_cache = false;
+  std::optional<int> obj_id;
+  std::optional<int> scene_id;
+  std::vector<std::string> settings;
+};
+
+// How the ground plane is had: fitted per frame, not at all, or through three pixels.
+struct PlaneChoice {
+  enum class Kind { kAuto, kNone, kPixels } kind = Kind::kAuto;
+  std::array<Eigen::Vector2i, 3> pixels{};
+};
+
+PlaneChoice ParsePlane(const std::string& text) {
+  PlaneChoice choice;
+  if (text == "auto") return choice;
+  if (text == "none") {
+    choice.kind = PlaneChoice::Kind::kNone;
+    return choice;
+  }
+  std::vector<int> numbers;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    char* end = nullptr;
+    const long value = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || end == nullptr || *end != '\0' || value < 0 || value > 100000) {
+      numbers.clear();
+      break;
+    }
+    numbers.push_back(static_cast<int>(value));
+  }
+  if (numbers.size() != 6) {
+    throw Error("--plane: '" + text + "' is not a plane; expected auto, none or three pixels x1,y1,x2,y2,x3,y3");
+  }
+  choice.kind = PlaneChoice::Kind::kPixels;
+  for (std::size_t i = 0; i < 3; ++i) choice.pixels[i] = Eigen::Vector2i(numbers[2 * i], numbers[2 * i + 1]);
+  return choice;
+}
+
+// BOP ids: the number in "obj_000005.ply" and in a scene folder "000001"; `fallback` otherwise.
+int TrailingNumber(const std::string& name, int fallback) {
+  static const std::regex kNumber(R"((?:^|_)(\d{1,9})$)");
+  std::smatch match;
+  return std::regex_search(name, match, kNumber) ? std::stoi(match[1].str()) : fallback;
+}
+
+std::filesystem::path DefaultCacheDir() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') return std::filesystem::path(xdg) / "touchtrack";
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+    return std::filesystem::path(home) / ".cache" / "touchtrack";
+  }
+  return {};
+}
+
+// The prepared model, from the cache when it holds this mesh and these parameters.
+PreparedModel PrepareModel(const ModelArgument& model, const PrepareParams& params, const Options& o) {
+  if (o.no_cache) return Prepare(model.mesh, params);
+  const bool default_dir = o.cache_dir.empty();
+  const std::filesystem::path dir = default_dir ? DefaultCacheDir() : std::filesystem::path(o.cache_dir);
+  if (dir.empty()) return Prepare(model.mesh, params);
+  char name[64];
+  std::snprintf(name, sizeof name, "-%016" PRIx64 ".ttmodel", ModelFingerprint(model.mesh, params));
+  try {
+    std::filesystem::create_directories(dir);
+    PrepareCachedResult cached = PrepareCached(model.mesh, params, dir / (model.name + name));
+    if (!cached.note.empty()) std::fprintf(stderr, "touchtrack: model cache: %s\n", cached.note.c_str());
+    return std::move(cached.model);
+  } catch (const std::filesystem::filesystem_error& e) {
+    if (!default_dir) throw FileError(dir, std::string("cannot be used as the model cache: ") + e.code().message());
+  } catch (const Error& e) {
+    if (!default_dir) throw;
+    std::fprintf(stderr, "touchtrack: model cache not used (%s)\n", e.what());
+  }
+  return Prepare(model.mesh, params);
+}
+
+// One BOP results line per instance: scene_id,im_id,obj_id,score,R,t,time (R row-major, t in
+// mm, OpenCV camera frame, space-separated; time in seconds for the whole image).
+void AppendBopCsv(std::string& csv, int scene_id, std::int64_t im_id, int obj_id, const DetectResult& result) {
+  for (const DetectInstance& instance : result.instances) {
+    const OutputPose pose = CameraPoseToOutput(instance.camera_T_model, OutputFrame::kOpenCv);
+    char line[512];
+    int n = std::snprintf(line, sizeof line, "%d,%" PRId64 ",%d,%.6f,", scene_id, im_id, obj_id, static_cast<double>(instance.score));
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), "%s%.9f", r + c == 0 ? "" : " ",
+                           static_cast<double>(pose.rotation(r, c)));
+      }
+    }
+    std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ",%.6f %.6f %.6f,%.6f\n",
+                  static_cast<double>(pose.translation_mm.x()), static_cast<double>(pose.translation_mm.y()),
+                  static_cast<double>(pose.translation_mm.z()), result.timings.total_s);
+    csv += line;
+  }
+}
+
+nlohmann::json InstanceJson(const DetectInstance& instance, OutputFrame space) {
+  const OutputPose pose = CameraPoseToOutput(instance.camera_T_model, space);
+  nlohmann::json rotation = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) rotation.push_back(pose.rotation(r, c));
+  }
+  return {{"translation_mm", {pose.translation_mm.x(), pose.translation_mm.y(), pose.translation_mm.z()}},
+          {"rotation", rotation},
+          {"score", instance.score},
+          {"support", instance.support},
+          {"penalty", instance.penalty},
+          {"contour_penalty", instance.contour_penalty},
+          {"unexplained", instance.unexplained},
+          {"n_visible", instance.n_visible},
+          {"icp_rms_mm", 1000.0F * instance.icp_rms_m}};
+}
+
+void PrintResult(std::int64_t frame_id, const std::string& model, const DetectResult& result, OutputFrame space) {
+  const double ms = 1000.0 * result.timings.total_s;
+  if (!result.valid) {
+    std::printf("frame %" PRId64 ": no %s found (%s), %.0f ms\n", frame_id, model.c_str(), result.reason.c_str(), ms);
+    return;
+  }
+  const DetectInstance& best = result.instances.front();
+  const OutputPose pose = CameraPoseToOutput(best.camera_T_model, space);
+  const Eigen::AngleAxisf turn(pose.rotation);
+  std::printf("frame %" PRId64 ": %s at x %.1f y %.1f z %.1f mm, turned %.1f° about (%.3f %.3f %.3f); score %.2f "
+              "(support %.2f, penalty %.2f), %.0f ms%s\n",
+              frame_id, model.c_str(), static_cast<double>(pose.translation_mm.x()),
+              static_cast<double>(pose.translation_mm.y()), static_cast<double>(pose.translation_mm.z()),
+              static_cast<double>(turn.angle()) * 180.0 / 3.14159265358979323846, static_cast<double>(turn.axis().x()),
+              static_cast<double>(turn.axis().y()), static_cast<double>(turn.axis().z()),
+              static_cast<double>(best.score), static_cast<double>(best.support), static_cast<double>(best.penalty), ms,
+              result.instances.size() > 1 ? (" (+" + std::to_string(result.instances.size() - 1) + " more)").c_str() : "");
+}
+
+std::vector<std::size_t> SelectFrames(const SequenceReader& reader, const Options& o) {
+  const std::vector<std::int64_t>& ids = reader.info().frame_ids;
+  if (ids.empty()) throw FileError(o.input, "has no frames");
+  if (o.all_frames) {
+    std::vector<std::size_t> all(ids.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    return all;
+  }
+  if (!o.frame_id) return {0};
+  const auto found = std::find(ids.begin(), ids.end(), *o.frame_id);
+  if (found == ids.end()) {
+    throw Error("--frame " + std::to_string(*o.frame_id) + ": " + o.input + " has no frame of that id; its ids run from " +
+                std::to_string(ids.front()) + " to " + std::to_string(ids.back()) + " (" + std::to_string(ids.size()) +
+                " frames)");
+  }
+  return {static_cast<std::size_t>(found - ids.begin())};
+}
+
+void Run(const Options& o) {
+  DetectParams detect_params;
+  PrepareParams prepare_params;
+  PlaneFromPixelsParams pixel_params;
+  ApplyStageSettings(o.settings, "--set", detect_params, prepare_params, pixel_params);
+  const PlaneChoice plane = ParsePlane(o.plane);
+  if (plane.kind == PlaneChoice::Kind::kNone) detect_params.fit_ground_plane = false;
+  const OutputFrame space = ParseOutputFrame(o.space, "--space");
+  if (!o.preview.empty() && o.all_frames) throw Error("--preview draws one frame; give --frame N instead of --all-frames");
+
+  const ModelArgument model = LoadModelArgument(o.model);
+  const std::unique_ptr<SequenceReader> reader = OpenSequence(o.input);
+  const std::vector<std::size_t> positions = SelectFrames(*reader, o);
+  const PreparedModel prepared = PrepareModel(model, prepare_params, o);
+  Detector detector(prepared, detect_params);
+
+  const int obj_id = o.obj_id.value_or(TrailingNumber(model.name, 1));
+  const int scene_id = o.scene_id.value_or(TrailingNumber(reader->info().path.filename().string(), 0));
+  std::string csv = "scene_id,im_id,obj_id,score,R,t,time\n";
+  std::string json_lines;
+  std::size_t n_found = 0;
+  for (const std::size_t position : positions) {
+    const RgbdFrame frame = reader->ReadFrame(position);
+    std::optional<Plane> ground;
+    if (plane.kind == PlaneChoice::Kind::kPixels) ground = PlaneFromPixels(frame, plane.pixels, pixel_params);
+    const DetectResult result = detector.Detect(frame, ground);
+    n_found += result.valid ? 1U : 0U;
+    PrintResult(frame.frame_index, model.name, result, space);
+    AppendBopCsv(csv, scene_id, frame.frame_index, obj_id, result);
+    if (!o.json.empty()) {
+      nlohmann::json record = {{"frame", frame.frame_index},   {"timestamp_s", frame.timestamp_s},
+                               {"valid", result.valid},        {"space", OutputFrameName(space)},
+                               {"time_s", result.timings.total_s}, {"instances", nlohmann::json::array()}};
+      if (!result.valid) record["reason"] = result.reason;
+      if (result.has_ground_plane) {
+        const Plane& g = result.ground_plane;
+        record["ground_plane_camera"] = {{"n", {g.n_camera.x(), g.n_camera.y(), g.n_camera.z()}}, {"d_m", g.d_m}};
+      }
+      record["n_scene_points"] = result.n_scene_points;
+      record["n_above_ground"] = result.n_candidate_points;
+      record["n_iterations"] = result.n_iterations;
+      record["n_hypotheses"] = result.n_hypotheses;
+      for (const DetectInstance& instance : result.instances) record["instances"].push_back(InstanceJson(instance, space));
+      json_lines += record.dump() + "\n";
+    }
+    if (!o.preview.empty()) {
+      ColorImage picture = FramePicture(frame);
+      if (result.valid) {
+        DrawModel(picture, frame.intrinsics, model.mesh, result.instances.front().camera_T_model, Rgb8{40, 230, 60});
+      }
+      SaveColorPng(o.preview, picture);
+    }
+  }
+  if (positions.size() > 1) std::printf("found the %s in %zu of %zu frames\n", model.name.c_str(), n_found, positions.size());
+  if (!o.bop_csv.empty()) WriteFileAtomically(o.bop_csv, csv, FileSync::kToDisk);
+  if (!o.json.empty()) WriteFileAtomically(o.json, json_lines, FileSync::kToDisk);
+}
+
+}  // namespace
+
+void AddDetectCommand(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* detect = app.add_subcommand("detect", "Find the object in depth frames: its pose and score (initial pose)");
+  detect->add_option("--model", o->model, "mug, duck or a model file (PLY, STL, OBJ)")->required();
+  detect->add_option("--input", o->input, "a BOP scene folder or a TUM sequence folder")->required();
+  detect->add_option("--frame", o->frame_id, "the frame of this id (BOP im_id, TUM position); default: the first");
+  detect->add_flag("--all-frames", o->all_frames, "every frame of the input")->excludes("--frame");
+  detect->add_option("--plane", o->plane,
+                     "the ground plane: auto (fitted), none, or three pixels on it x1,y1,x2,y2,x3,y3")
+      ->default_str("auto");
+  detect->add_option("--preview", o->preview, "PNG of the frame with the found model drawn over it");
+  detect->add_option("--bop-csv", o->bop_csv, "write the results in the BOP challenge format (OpenCV frame, mm, s)");
+  detect->add_option("--json", o->json, "write every frame's instances as JSON lines");
+  detect->add_option("--space", o->space, "output space of printed and JSON poses: thesis or opencv")->default_str("thesis");
+  detect->add_option("--obj-id", o->obj_id, "obj_id in --bop-csv (default: the number in the model file's name, else 1)");
+  detect->add_option("--scene-id", o->scene_id, "scene_id in --bop-csv (default: the scene folder's number, else 0)");
+  detect->add_option("--cache", o->cache_dir, "folder of prepared-model caches (default: $XDG_CACHE_HOME/touchtrack)");
+  detect->add_flag("--no-cache", o->no_cache, "prepare the model afresh, read and write no cache")->excludes("--cache");
+  detect->add_option("--set", o->settings,
+                     "a parameter, stage.name=value, of detect, detect.prepare or scene.plane_from_pixels "
+                     "(see touchtrack params detect)");
+  detect->callback([o] { Run(*o); });
+}
+
+}  // namespace touchtrack::app

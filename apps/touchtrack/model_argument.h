@@ -1,0 +1,19 @@
+// The --model argument of the commands that find or score an object: "mug" or "duck" (the
+// built-in procedural models at their default sizes) or a model file (PLY, STL, OBJ).
+#pragma once
+
+#include <string>
+
+#include "touchtrack/core/mesh.h"
+
+namespace touchtrack::app {
+
+struct ModelArgument {
+  Mesh mesh;         // model frame, metres
+  std::string name;  // "mug", "duck" or the file's stem, for messages and cache files
+};
+
+// Throws Error (naming the file and what is wrong) for a file that cannot be loaded.
+[[nodiscard]] ModelArgument LoadModelArgument(const std::string& model);
+
+}  // namespace touchtrack::app

@@ -1,0 +1,42 @@
+// Runs the real touchtrack binary from a test: what it prints and how it exits.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_paths.h"
+
+namespace touchtrack::testing {
+
+struct CommandRun {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Runs touchtrack with `arguments` (already shell-quoted where needed); its output goes
+// through files in `dir`.
+inline CommandRun RunTouchtrack(const std::string& arguments, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  const std::string command = std::string("'") + TOUCHTRACK_EXECUTABLE + "' " + arguments + " >'" +
+                              (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
+  const int status = std::system(command.c_str());
+  CommandRun run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = ReadFile(dir / "out");
+  run.err = ReadFile(dir / "err");
+  return run;
+}
+
+}  // namespace touchtrack::testing
