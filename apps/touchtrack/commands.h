@@ -22,4 +22,10 @@ void AddEvalCommand(CLI::App& app);
 // `touchtrack detect --model M --input SRC`: the object's pose in depth frames (initial pose).
 void AddDetectCommand(CLI::App& app);
 
+// `touchtrack track --model M --input SRC`: poses, states and quality per frame (JSON lines).
+void AddTrackCommand(CLI::App& app);
+
+// `touchtrack demo`: the mug on the thesis' track, simulated, tracked and scored.
+void AddDemoCommand(CLI::App& app);
+
 }  // namespace touchtrack::app

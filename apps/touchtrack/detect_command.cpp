@@ -5,12 +5,9 @@
 #include <cinttypes>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
-#include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +21,7 @@
 #include "touchtrack/io/image_file.h"
 #include "touchtrack/io/sequence.h"
 #include "touchtrack/model_argument.h"
+#include "touchtrack/object_options.h"
 #include "touchtrack/param_settings.h"
 #include "touchtrack/preview.h"
 #include "touchtrack/scene/ground_plane.h"
@@ -42,102 +40,11 @@ struct Options {
   std::string bop_csv;
   std::string json;
   std::string space = "thesis";
-  std::string cache_dir;
-  bool no_cache = false;
+  CacheOptions cache;
   std::optional<int> obj_id;
   std::optional<int> scene_id;
   std::vector<std::string> settings;
 };
-
-// How the ground plane is had: fitted per frame, not at all, or through three pixels.
-struct PlaneChoice {
-  enum class Kind { kAuto, kNone, kPixels } kind = Kind::kAuto;
-  std::array<Eigen::Vector2i, 3> pixels{};
-};
-
-PlaneChoice ParsePlane(const std::string& text) {
-  PlaneChoice choice;
-  if (text == "auto") return choice;
-  if (text == "none") {
-    choice.kind = PlaneChoice::Kind::kNone;
-    return choice;
-  }
-  std::vector<int> numbers;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    char* end = nullptr;
-    const long value = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || end == nullptr || *end != '\0' || value < 0 || value > 100000) {
-      numbers.clear();
-      break;
-    }
-    numbers.push_back(static_cast<int>(value));
-  }
-  if (numbers.size() != 6) {
-    throw Error("--plane: '" + text + "' is not a plane; expected auto, none or three pixels x1,y1,x2,y2,x3,y3");
-  }
-  choice.kind = PlaneChoice::Kind::kPixels;
-  for (std::size_t i = 0; i < 3; ++i) choice.pixels[i] = Eigen::Vector2i(numbers[2 * i], numbers[2 * i + 1]);
-  return choice;
-}
-
-// BOP ids: the number in "obj_000005.ply" and in a scene folder "000001"; `fallback` otherwise.
-int TrailingNumber(const std::string& name, int fallback) {
-  static const std::regex kNumber(R"((?:^|_)(\d{1,9})$)");
-  std::smatch match;
-  return std::regex_search(name, match, kNumber) ? std::stoi(match[1].str()) : fallback;
-}
-
-std::filesystem::path DefaultCacheDir() {
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && *xdg != '\0') return std::filesystem::path(xdg) / "touchtrack";
-  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
-    return std::filesystem::path(home) / ".cache" / "touchtrack";
-  }
-  return {};
-}
-
-// The prepared model, from the cache when it holds this mesh and these parameters.
-PreparedModel PrepareModel(const ModelArgument& model, const PrepareParams& params, const Options& o) {
-  if (o.no_cache) return Prepare(model.mesh, params);
-  const bool default_dir = o.cache_dir.empty();
-  const std::filesystem::path dir = default_dir ? DefaultCacheDir() : std::filesystem::path(o.cache_dir);
-  if (dir.empty()) return Prepare(model.mesh, params);
-  char name[64];
-  std::snprintf(name, sizeof name, "-%016" PRIx64 ".ttmodel", ModelFingerprint(model.mesh, params));
-  try {
-    std::filesystem::create_directories(dir);
-    PrepareCachedResult cached = PrepareCached(model.mesh, params, dir / (model.name + name));
-    if (!cached.note.empty()) std::fprintf(stderr, "touchtrack: model cache: %s\n", cached.note.c_str());
-    return std::move(cached.model);
-  } catch (const std::filesystem::filesystem_error& e) {
-    if (!default_dir) throw FileError(dir, std::string("cannot be used as the model cache: ") + e.code().message());
-  } catch (const Error& e) {
-    if (!default_dir) throw;
-    std::fprintf(stderr, "touchtrack: model cache not used (%s)\n", e.what());
-  }
-  return Prepare(model.mesh, params);
-}
-
-// One BOP results line per instance: scene_id,im_id,obj_id,score,R,t,time (R row-major, t in
-// mm, OpenCV camera frame, space-separated; time in seconds for the whole image).
-void AppendBopCsv(std::string& csv, int scene_id, std::int64_t im_id, int obj_id, const DetectResult& result) {
-  for (const DetectInstance& instance : result.instances) {
-    const OutputPose pose = CameraPoseToOutput(instance.camera_T_model, OutputFrame::kOpenCv);
-    char line[512];
-    int n = std::snprintf(line, sizeof line, "%d,%" PRId64 ",%d,%.6f,", scene_id, im_id, obj_id, static_cast<double>(instance.score));
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), "%s%.9f", r + c == 0 ? "" : " ",
-                           static_cast<double>(pose.rotation(r, c)));
-      }
-    }
-    std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ",%.6f %.6f %.6f,%.6f\n",
-                  static_cast<double>(pose.translation_mm.x()), static_cast<double>(pose.translation_mm.y()),
-                  static_cast<double>(pose.translation_mm.z()), result.timings.total_s);
-    csv += line;
-  }
-}
 
 nlohmann::json InstanceJson(const DetectInstance& instance, OutputFrame space) {
   const OutputPose pose = CameraPoseToOutput(instance.camera_T_model, space);
@@ -206,12 +113,12 @@ void Run(const Options& o) {
   const ModelArgument model = LoadModelArgument(o.model);
   const std::unique_ptr<SequenceReader> reader = OpenSequence(o.input);
   const std::vector<std::size_t> positions = SelectFrames(*reader, o);
-  const PreparedModel prepared = PrepareModel(model, prepare_params, o);
+  const PreparedModel prepared = PrepareModel(model, prepare_params, o.cache);
   Detector detector(prepared, detect_params);
 
   const int obj_id = o.obj_id.value_or(TrailingNumber(model.name, 1));
   const int scene_id = o.scene_id.value_or(TrailingNumber(reader->info().path.filename().string(), 0));
-  std::string csv = "scene_id,im_id,obj_id,score,R,t,time\n";
+  std::string csv = kBopResultsHeader;
   std::string json_lines;
   std::size_t n_found = 0;
   for (const std::size_t position : positions) {
@@ -221,7 +128,9 @@ void Run(const Options& o) {
     const DetectResult result = detector.Detect(frame, ground);
     n_found += result.valid ? 1U : 0U;
     PrintResult(frame.frame_index, model.name, result, space);
-    AppendBopCsv(csv, scene_id, frame.frame_index, obj_id, result);
+    for (const DetectInstance& instance : result.instances) {
+      csv += BopResultLine(scene_id, frame.frame_index, obj_id, instance.score, instance.camera_T_model, result.timings.total_s);
+    }
     if (!o.json.empty()) {
       nlohmann::json record = {{"frame", frame.frame_index},   {"timestamp_s", frame.timestamp_s},
                                {"valid", result.valid},        {"space", OutputFrameName(space)},
@@ -269,8 +178,7 @@ void AddDetectCommand(CLI::App& app) {
   detect->add_option("--space", o->space, "output space of printed and JSON poses: thesis or opencv")->default_str("thesis");
   detect->add_option("--obj-id", o->obj_id, "obj_id in --bop-csv (default: the number in the model file's name, else 1)");
   detect->add_option("--scene-id", o->scene_id, "scene_id in --bop-csv (default: the scene folder's number, else 0)");
-  detect->add_option("--cache", o->cache_dir, "folder of prepared-model caches (default: $XDG_CACHE_HOME/touchtrack)");
-  detect->add_flag("--no-cache", o->no_cache, "prepare the model afresh, read and write no cache")->excludes("--cache");
+  AddCacheOptions(*detect, o->cache);
   detect->add_option("--set", o->settings,
                      "a parameter, stage.name=value, of detect, detect.prepare or scene.plane_from_pixels "
                      "(see touchtrack params detect)");

@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
   touchtrack::app::AddParamsCommand(app);
   touchtrack::app::AddGenerateCommand(app);
   touchtrack::app::AddSimulateCommand(app);
+  touchtrack::app::AddDemoCommand(app);
   touchtrack::app::AddDetectCommand(app);
+  touchtrack::app::AddTrackCommand(app);
   touchtrack::app::AddEvalCommand(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,136 @@
+// `touchtrack demo`: the built-in example, needing nothing outside the repository. The
+// procedural mug rides the thesis' oval track (§4.2, sim/track_study.h) in front of a
+// simulated Kinect v1; each frame goes straight from the simulator to the pipeline (found by
+// the detector, then tracked), and the run is scored as the thesis' Table 4.2 is, with the
+// speed of each part.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "touchtrack/commands.h"
+#include "touchtrack/core/error.h"
+#include "touchtrack/eval/tracking_error.h"
+#include "touchtrack/model_argument.h"
+#include "touchtrack/object_options.h"
+#include "touchtrack/pipeline/pipeline.h"
+#include "touchtrack/scene/output_space.h"
+#include "touchtrack/sim/frame_simulator.h"
+#include "touchtrack/sim/track_study.h"
+
+namespace touchtrack::app {
+namespace {
+
+struct Options {
+  std::string object = "mug";
+  float laps = 0.5F;
+  bool ideal = false;
+  std::uint64_t seed = 1;
+  CacheOptions cache;
+};
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point from) { return std::chrono::duration<double>(Clock::now() - from).count(); }
+
+double Percentile(std::vector<double> values, double share) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[std::min(values.size() - 1, static_cast<std::size_t>(share * static_cast<double>(values.size())))];
+}
+
+// A pose in the thesis' space (mm, X right, Y up, Z back) for the error tables.
+Eigen::Isometry3d ThesisMm(const Pose& camera_T_model) {
+  const OutputPose pose = CameraPoseToOutput(camera_T_model, OutputFrame::kThesis);
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = pose.rotation.cast<double>();
+  out.translation() = pose.translation_mm.cast<double>();
+  return out;
+}
+
+void Run(const Options& o) {
+  if (o.object != "mug" && o.object != "duck") throw Error("--object: '" + o.object + "' is not built in; expected mug or duck");
+  ModelArgument model = LoadModelArgument(o.object);
+  TrackStudyParams study;
+  study.n_orientations = 1;
+  study.n_directions = 1;
+  study.laps = o.laps;
+  study.seed = o.seed;
+  const TrackStudyScenario scenario({ScenarioModel{1, model.name, model.mesh}}, study);
+  KinectSensorParams sensor = o.ideal ? KinectSensorParams::Ideal() : KinectSensorParams{};
+  sensor.seed = o.seed;
+  sensor = scenario.SensorFor(0, sensor);
+  const ScenarioScene& scene = scenario.scenes().front();
+  std::printf("touchtrack demo: the %s on the thesis' track (§4.2), %.2f laps, %d frames at %.0f Hz, %s\n",
+              model.name.c_str(), static_cast<double>(o.laps), scene.n_frames, scene.rate_hz,
+              o.ideal ? "ideal sensor" : "full Kinect v1 sensor model");
+
+  const Clock::time_point prepare_start = Clock::now();
+  const PreparedModel prepared = PrepareModel(model, PrepareParams{}, o.cache);
+  const double prepare_s = Seconds(prepare_start);
+  Pipeline pipeline({{&prepared, model.name}}, PipelineParams{});
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, sensor);
+
+  ScenarioFrame world;
+  RgbdFrame frame;
+  std::vector<Eigen::Isometry3d> estimate_mm, truth_mm;
+  std::vector<double> simulate_ms, track_ms, detect_ms;
+  int n_tracking = 0;
+  int first_found = -1;
+  for (int i = 0; i < scene.n_frames; ++i) {
+    scenario.Frame(0, i, world);
+    if (world.light_camera_m) simulator.set_light_camera_m(*world.light_camera_m);
+    const Clock::time_point simulate_start = Clock::now();
+    simulator.SimulateInto(world.objects, world.planes, i, world.timestamp_s, frame);
+    simulate_ms.push_back(1000.0 * Seconds(simulate_start));
+    const FrameResult result = pipeline.Process(frame);
+    const TrackResult& track = result.objects.front().track;
+    (track.detected ? detect_ms : track_ms).push_back(1000.0 * result.timings.total_s);
+    n_tracking += track.state == TrackState::kTracking ? 1 : 0;
+    if (!track.valid) continue;
+    if (first_found < 0) first_found = i;
+    estimate_mm.push_back(ThesisMm(track.camera_T_model));
+    truth_mm.push_back(ThesisMm(world.truth.front().camera_T_model));
+  }
+
+  std::printf("tracked in %d of %d frames; found by the detector in frame %d", n_tracking, scene.n_frames, first_found);
+  if (!detect_ms.empty()) std::printf(" (%.0f ms)", detect_ms.front());
+  std::printf("\n");
+  if (estimate_mm.empty()) {
+    std::printf("no pose in any frame: nothing to score\n");
+    return;
+  }
+  const TrackingErrorSummary summary = SummariseTracking(estimate_mm, truth_mm);
+  std::printf("\nerror against the ground truth in the thesis' space (mm; X right, Y up, Z back), %zu frames:\n",
+              summary.n_frames);
+  std::printf("axis   mean |error| ± SD    max     accuracy (Eq. 4.1)\n");
+  const char* axes[] = {"X", "Y", "Z"};
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const ErrorStats& s = summary.position[axis];
+    std::printf("%-5s %7.2f ± %-7.2f  %7.2f  %7.2f\n", axes[axis], s.mean_abs, s.sd_abs, s.max_abs, s.accuracy);
+  }
+  std::printf("rotation θ (Eq. 4.2) %.4f ± %.4f; angle %.2f ± %.2f°, max %.2f°\n", summary.theta.mean_abs,
+              summary.theta.sd_abs, summary.angle_deg.mean_abs, summary.angle_deg.sd_abs, summary.angle_deg.max_abs);
+  const double track_median = Percentile(track_ms, 0.5);
+  std::printf("\nspeed (this machine): tracking %.2f ms a frame median (%.0f fps), %.2f ms p90; detection %.0f ms; "
+              "model preparation %.2f s; simulating %.2f ms a frame\n",
+              track_median, track_median > 0.0 ? 1000.0 / track_median : 0.0, Percentile(track_ms, 0.9),
+              detect_ms.empty() ? 0.0 : Percentile(detect_ms, 0.5), prepare_s, Percentile(simulate_ms, 0.5));
+  std::printf("(the thesis, Table 4.2: 4–29 mm mean per-axis errors at 4 frames per second)\n");
+}
+
+}  // namespace
+
+void AddDemoCommand(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* demo = app.add_subcommand("demo", "The built-in example: the mug on the thesis' track, simulated, tracked, scored");
+  demo->add_option("--object", o->object, "mug or duck")->default_str("mug");
+  demo->add_option("--laps", o->laps, "laps of the track (one is about 21 s)")->default_str("0.5")->check(CLI::Range(0.01, 10.0));
+  demo->add_flag("--ideal", o->ideal, "an ideal sensor: every effect of the sensor model off");
+  demo->add_option("--seed", o->seed, "seed of the sensor noise and the motion capture's jitter")->default_str("1");
+  AddCacheOptions(*demo, o->cache);
+  demo->callback([o] { Run(*o); });
+}
+
+}  // namespace touchtrack::app

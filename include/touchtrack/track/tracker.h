@@ -1,0 +1,122 @@
+// One object's tracker (../shared/design/ALGORITHMS.md §3, thesis §3.2.2 "Object
+// Tracking"): a state machine around ICP and the detector.
+//
+//   detecting ──found──▶ tracking ──quality too low──▶ lost
+//       ▲                   ▲                           │
+//       │                   └──── found near the last pose (re-detect in a crop)
+//       └──── after lost_frames_before_global frames lost: re-detect everywhere
+//
+// Tracking: the pose predicted at constant velocity, the template the model's samples seen
+// from the view nearest the camera's direction (PreparedModel's per-view visibility, so the
+// far side of a handle is not in it), point-to-plane ICP against the organised depth image
+// (track/icp.h), occluders (a hand) excluded. Quality = share of the template points in
+// view that found a measured partner; below min_quality (or an RMS above max_rms_m) the
+// object is lost.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "touchtrack/core/params.h"
+#include "touchtrack/core/pose.h"
+#include "touchtrack/core/rgbd_frame.h"
+#include "touchtrack/detect/detector.h"
+#include "touchtrack/detect/object_model.h"
+#include "touchtrack/scene/ground_plane.h"
+#include "touchtrack/track/icp.h"
+
+namespace touchtrack {
+
+enum class TrackState {
+  kDetecting,  // not found yet, or lost long enough: the detector searches the whole frame
+  kTracking,   // the pose follows the object frame by frame
+  kLost,       // tracking failed: the detector searches near the last pose
+};
+// "detecting", "tracking", "lost".
+[[nodiscard]] std::string_view TrackStateName(TrackState state);
+
+struct TrackerParams {
+  static constexpr std::string_view kStage = "track.tracker";
+
+  float min_quality = 0.45F;            // share of the template points in view with a measured partner
+  float max_rms_m = 0.006F;             // point-to-plane RMS above this: lost
+  bool predict = true;                  // constant-velocity prediction of the next pose
+  float max_speed_m_per_s = 3.0F;       // faster predicted motion is not trusted (prediction dropped)
+  float max_angular_speed_rad_s = 3.0F; // the predicted turn rate is capped here
+  float velocity_smoothing = 0.6F;      // share of the previous velocity kept when a new one is measured
+  int lost_frames_before_global = 5;    // frames of re-detection near the last pose before searching everywhere
+  float near_radius_ratio = 1.5F;       // the crop for re-detection near the last pose: this × diameter around it
+  int detect_interval_frames = 1;       // while detecting, run the detector every this many frames
+
+  template <class Visitor>
+  void VisitFields(Visitor& v) {
+    v("min_quality", min_quality, ParamRange{0.0, 1.0},
+      "share of the visible template that must find measured partners, else the object is lost");
+    v("max_rms_m", max_rms_m, ParamRange{0.0001, 0.1}, "point-to-plane RMS above this: the object is lost");
+    v("predict", predict, ParamRange{}, "predict the next pose at constant velocity");
+    v("max_speed_m_per_s", max_speed_m_per_s, ParamRange{0.0, 100.0},
+      "a predicted speed above this is not trusted (the last pose is used)");
+    v("max_angular_speed_rad_s", max_angular_speed_rad_s, ParamRange{0.0, 100.0},
+      "the predicted turn rate is capped at this (a hand turns an object at a few rad/s)");
+    v("velocity_smoothing", velocity_smoothing, ParamRange{0.0, 0.99},
+      "share of the previous velocity kept when a new one is measured: higher is steadier, lags more");
+    v("lost_frames_before_global", lost_frames_before_global, ParamRange{0, 100000},
+      "frames of re-detection near the last pose before the detector searches the whole frame");
+    v("near_radius_ratio", near_radius_ratio, ParamRange{0.1, 100.0},
+      "radius of the crop for re-detection near the last pose, × the model's diameter");
+    v("detect_interval_frames", detect_interval_frames, ParamRange{1, 100000},
+      "while not tracking, run the detector every this many frames (it costs tens of ms)");
+  }
+};
+
+struct TrackResult {
+  TrackState state = TrackState::kDetecting;  // after this frame
+  bool valid = false;                          // camera_T_model holds this frame's pose
+  Pose camera_T_model = Pose::Identity();
+  float quality = 0.0F;       // share of the template points in view with a measured partner
+  float rms_m = 0.0F;         // point-to-plane RMS of the last ICP iteration
+  int n_correspondences = 0;
+  int n_occluded = 0;         // template points behind an occluder (a hand)
+  int icp_iterations = 0;
+  bool detected = false;      // the pose came from the detector this frame
+  float detect_score = 0.0F;  // its score, when detected
+  double time_s = 0.0;        // this object's work in this frame
+};
+
+class ObjectTracker {
+ public:
+  // `model` is referenced and must outlive the tracker.
+  ObjectTracker(const PreparedModel& model, const TrackerParams& params, const IcpParams& icp,
+                const DetectParams& detect);
+
+  // Follows the object into `frame`. `ground_camera`: the supporting plane, for detection
+  // (none: the detector fits one when its parameters say so).
+  [[nodiscard]] TrackResult Update(const RgbdFrame& frame, const std::optional<Plane>& ground_camera);
+
+  // Starts tracking from a known pose (skips detection), as at frame `timestamp_s`.
+  void Start(const Pose& camera_T_model, double timestamp_s);
+
+  [[nodiscard]] TrackState state() const { return state_; }
+
+ private:
+  [[nodiscard]] TrackResult Follow(const RgbdFrame& frame);
+  [[nodiscard]] std::optional<DetectInstance> Find(const RgbdFrame& frame, const std::optional<Plane>& ground_camera);
+  [[nodiscard]] Pose Predicted(double timestamp_s) const;
+
+  const PreparedModel* model_;
+  TrackerParams params_;
+  IcpParams icp_;
+  Detector detector_;
+  TrackState state_ = TrackState::kDetecting;
+  Pose last_camera_T_model_ = Pose::Identity();
+  double last_timestamp_s_ = 0.0;
+  Eigen::Vector3f velocity_m_per_s_ = Eigen::Vector3f::Zero();  // of the model's centre, camera frame
+  Eigen::Vector3f angular_velocity_ = Eigen::Vector3f::Zero();  // rad/s, camera frame, about the centre
+  bool has_velocity_ = false;
+  int frames_lost_ = 0;
+  int frames_since_detect_ = 0;
+};
+
+}  // namespace touchtrack

@@ -1,0 +1,4 @@
+# The frame loop: every object's tracker on each frame, per-stage timings.
+touchtrack_add_library(pipeline
+  SOURCES pipeline.cpp
+  DEPS touchtrack::core touchtrack::scene touchtrack::detect touchtrack::track)

@@ -1,0 +1,163 @@
+#include "touchtrack/track/tracker.h"
+
+#include <chrono>
+#include <vector>
+
+#include "touchtrack/scene/unproject.h"
+
+namespace touchtrack {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+std::string_view TrackStateName(TrackState state) {
+  switch (state) {
+    case TrackState::kDetecting: return "detecting";
+    case TrackState::kTracking: return "tracking";
+    case TrackState::kLost: return "lost";
+  }
+  return "unknown";
+}
+
+ObjectTracker::ObjectTracker(const PreparedModel& model, const TrackerParams& params, const IcpParams& icp,
+                             const DetectParams& detect)
+    : model_(&model), params_(params), icp_(icp), detector_(model, detect) {}
+
+void ObjectTracker::Start(const Pose& camera_T_model, double timestamp_s) {
+  state_ = TrackState::kTracking;
+  last_camera_T_model_ = camera_T_model;
+  last_timestamp_s_ = timestamp_s;
+  has_velocity_ = false;
+  frames_lost_ = 0;
+}
+
+Pose ObjectTracker::Predicted(double timestamp_s) const {
+  if (!params_.predict || !has_velocity_) return last_camera_T_model_;
+  const auto dt_s = static_cast<float>(timestamp_s - last_timestamp_s_);
+  if (!(dt_s > 0.0F) || dt_s > 0.5F) return last_camera_T_model_;
+  // The centre moves on at its velocity, the object turns about its centre at its rate.
+  Pose predicted = last_camera_T_model_;
+  const Eigen::Vector3f centre = last_camera_T_model_ * model_->center_model;
+  const Eigen::Matrix3f turn = ExpSO3(angular_velocity_ * dt_s);
+  predicted.linear() = turn * last_camera_T_model_.linear();
+  predicted.translation() = centre + velocity_m_per_s_ * dt_s - predicted.linear() * model_->center_model;
+  return predicted;
+}
+
+TrackResult ObjectTracker::Follow(const RgbdFrame& frame) {
+  const Pose predicted = Predicted(frame.timestamp_s);
+  // The template: what the view nearest the camera's direction sees of the model.
+  const Eigen::Vector3f camera_model = predicted.inverse().translation();
+  const std::size_t view = model_->NearestView(camera_model - model_->center_model);
+  const std::vector<std::uint32_t> subset(model_->view_points.begin() + model_->view_start[view],
+                                          model_->view_points.begin() + model_->view_start[view + 1]);
+  const IcpTemplate model{&model_->points_model, &model_->normals_model, &subset};
+  const IcpScene scene{&frame.depth, frame.depth_unit_m, frame.intrinsics};
+  const IcpResult icp = RunIcp(model, scene, predicted, icp_);
+
+  TrackResult result;
+  const int n_in_view = icp.n_candidates - icp.n_occluded;
+  result.quality = n_in_view > 0 ? static_cast<float>(icp.n_correspondences) / static_cast<float>(n_in_view) : 0.0F;
+  result.rms_m = icp.rms_residual_m;
+  result.n_correspondences = icp.n_correspondences;
+  result.n_occluded = icp.n_occluded;
+  result.icp_iterations = icp.n_iterations;
+  result.camera_T_model = icp.camera_T_model;
+  result.valid = icp.n_correspondences >= icp_.min_correspondences && result.quality >= params_.min_quality &&
+                 result.rms_m <= params_.max_rms_m;
+  return result;
+}
+
+std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const std::optional<Plane>& ground_camera) {
+  DetectResult found;
+  const bool near_last = state_ == TrackState::kLost && frames_lost_ <= params_.lost_frames_before_global;
+  if (near_last) {
+    // Only the measurements near where the object was: a smaller search, and its own.
+    UnprojectParams unproject;
+    unproject.min_depth_m = detector_.params().min_depth_m;
+    unproject.max_depth_m = detector_.params().max_depth_m;
+    const PointCloud cloud = Unproject(frame, unproject).cloud_camera;
+    const Eigen::Vector3f centre = last_camera_T_model_ * model_->center_model;
+    const float radius_m = params_.near_radius_ratio * model_->diameter_m;
+    PointCloud near;
+    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+      if ((cloud.points[i] - centre).squaredNorm() > radius_m * radius_m) continue;
+      near.points.push_back(cloud.points[i]);
+      if (cloud.HasNormals()) near.normals.push_back(cloud.normals[i]);
+      if (cloud.HasPixelIndex()) near.pixel_index.push_back(cloud.pixel_index[i]);
+    }
+    found = detector_.Detect(near, frame.intrinsics, ground_camera);
+  } else {
+    found = detector_.Detect(frame, ground_camera);
+  }
+  if (!found.valid) return std::nullopt;
+  return found.instances.front();
+}
+
+TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Plane>& ground_camera) {
+  const auto start = std::chrono::steady_clock::now();
+  TrackResult result;
+  if (state_ == TrackState::kTracking) {
+    result = Follow(frame);
+    if (!result.valid) {
+      state_ = TrackState::kLost;
+      frames_lost_ = 0;
+      has_velocity_ = false;
+    }
+  }
+  if (state_ != TrackState::kTracking) {
+    ++frames_lost_;
+    if (state_ == TrackState::kLost && frames_lost_ > params_.lost_frames_before_global) state_ = TrackState::kDetecting;
+    const bool due = frames_since_detect_ + 1 >= params_.detect_interval_frames;
+    frames_since_detect_ = due ? 0 : frames_since_detect_ + 1;
+    const std::optional<DetectInstance> found = due ? Find(frame, ground_camera) : std::nullopt;
+    if (found) {
+      // The detector's pose, confirmed by a tracking step on this frame.
+      last_camera_T_model_ = found->camera_T_model;
+      has_velocity_ = false;
+      result = Follow(frame);
+      result.detected = true;
+      result.detect_score = found->score;
+      if (!result.valid) {  // the detector's own verification passed: trust its pose this once
+        result.camera_T_model = found->camera_T_model;
+        result.valid = true;
+      }
+      state_ = TrackState::kTracking;
+      frames_lost_ = 0;
+    } else {
+      result = TrackResult{};
+    }
+  }
+  if (result.valid) {
+    if (!result.detected) {
+      const auto dt_s = static_cast<float>(frame.timestamp_s - last_timestamp_s_);
+      if (dt_s > 0.0F) {
+        // Of the centre, and the turn about it, smoothed over frames: ICP's frame-to-frame
+        // jitter (large about an axis the depth cannot see, a mug's with its handle hidden)
+        // must not be extrapolated into a spin.
+        const Eigen::Vector3f velocity = (result.camera_T_model * model_->center_model -
+                                          last_camera_T_model_ * model_->center_model) / dt_s;
+        const Eigen::Vector3f angular =
+            LogSO3(result.camera_T_model.linear() * last_camera_T_model_.linear().transpose()) / dt_s;
+        const float keep = has_velocity_ ? params_.velocity_smoothing : 0.0F;
+        velocity_m_per_s_ = keep * velocity_m_per_s_ + (1.0F - keep) * velocity;
+        angular_velocity_ = keep * angular_velocity_ + (1.0F - keep) * angular;
+        if (angular_velocity_.norm() > params_.max_angular_speed_rad_s) {
+          angular_velocity_ *= params_.max_angular_speed_rad_s / angular_velocity_.norm();
+        }
+        has_velocity_ = velocity_m_per_s_.norm() <= params_.max_speed_m_per_s;
+      }
+    }
+    last_camera_T_model_ = result.camera_T_model;
+    last_timestamp_s_ = frame.timestamp_s;
+  }
+  result.state = state_;
+  result.time_s = SecondsSince(start);
+  return result;
+}
+
+}  // namespace touchtrack
