@@ -76,6 +76,7 @@ void Run(const Options& o) {
   RgbdFrame frame;
   std::vector<Eigen::Isometry3d> estimate_mm, truth_mm;
   std::vector<double> simulate_ms, track_ms, detect_ms;
+  std::vector<double> angle_seen_deg, angle_ambiguous_deg;  // rotation error, turn determined or not
   int n_tracking = 0;
   int first_found = -1;
   for (int i = 0; i < scene.n_frames; ++i) {
@@ -91,6 +92,8 @@ void Run(const Options& o) {
     if (!track.valid) continue;
     if (first_found < 0) first_found = i;
     estimate_mm.push_back(ThesisMm(track.camera_T_model));
+    const double angle_deg = RotationAngleBetweenRad(track.camera_T_model, world.truth.front().camera_T_model) * 180.0 / 3.14159265358979;
+    (track.ambiguous ? angle_ambiguous_deg : angle_seen_deg).push_back(angle_deg);
     truth_mm.push_back(ThesisMm(world.truth.front().camera_T_model));
   }
 
@@ -112,6 +115,10 @@ void Run(const Options& o) {
   }
   std::printf("rotation θ (Eq. 4.2) %.4f ± %.4f; angle %.2f ± %.2f°, max %.2f°\n", summary.theta.mean_abs,
               summary.theta.sd_abs, summary.angle_deg.mean_abs, summary.angle_deg.sd_abs, summary.angle_deg.max_abs);
+  std::printf("rotation error median %.1f° in the %zu frames where the turn was determined (handle in view), "
+              "%.1f° in the %zu where it was not\n",
+              Percentile(angle_seen_deg, 0.5), angle_seen_deg.size(), Percentile(angle_ambiguous_deg, 0.5),
+              angle_ambiguous_deg.size());
   const double track_median = Percentile(track_ms, 0.5);
   std::printf("\nspeed (this machine): tracking %.2f ms a frame median (%.0f fps), %.2f ms p90; detection %.0f ms; "
               "model preparation %.2f s; simulating %.2f ms a frame\n",

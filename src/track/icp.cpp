@@ -28,6 +28,7 @@ struct Normals6 {
   int n_candidates = 0;
   int n_pairs = 0;
   int n_occluded = 0;
+  int n_inliers = 0;  // pairs whose depths agree within the inlier distance (projective association)
 
   // One pair: model point p (normal n) and measured point q, camera frame, Huber-weighted.
   void Add(const Eigen::Vector3f& p, const Eigen::Vector3f& n, const Eigen::Vector3f& q, float huber_m) {
@@ -94,7 +95,9 @@ Normals6 Linearise(const IcpTemplate& model, const IcpScene& scene, const Pose& 
       continue;
     }
     const Eigen::Vector3f q = k.Unproject(static_cast<float>(ui), static_cast<float>(vi), z);
-    if (std::abs(z - p.z()) > params.max_distance_m) continue;
+    const float gap_m = std::abs(z - p.z());
+    if (gap_m > params.max_distance_m) continue;
+    out.n_inliers += gap_m <= params.inlier_distance_m + params.inlier_distance_quad_per_m * z * z ? 1 : 0;
     out.Add(p, normal, q, params.huber_m);
   }
   return out;
@@ -206,6 +209,7 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
     result.n_candidates = normals.n_candidates;
     result.n_correspondences = normals.n_pairs;
     result.n_occluded = normals.n_occluded;
+    result.n_inliers = normals.n_inliers;
     result.hessian = normals.h.cast<float>();
     result.rms_residual_m =
         normals.n_pairs > 0 ? static_cast<float>(std::sqrt(normals.sum_sq / normals.n_pairs)) : 0.0F;
@@ -223,6 +227,7 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
       result.n_candidates = final_normals.n_candidates;
       result.n_correspondences = final_normals.n_pairs;
       result.n_occluded = final_normals.n_occluded;
+      result.n_inliers = final_normals.n_inliers;
       result.hessian = final_normals.h.cast<float>();
       result.rms_residual_m = final_normals.n_pairs > 0
                                   ? static_cast<float>(std::sqrt(final_normals.sum_sq / final_normals.n_pairs))

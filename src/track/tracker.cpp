@@ -1,7 +1,11 @@
 #include "touchtrack/track/tracker.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "touchtrack/scene/unproject.h"
 
@@ -48,8 +52,9 @@ Pose ObjectTracker::Predicted(double timestamp_s) const {
   return predicted;
 }
 
-TrackResult ObjectTracker::Follow(const RgbdFrame& frame) {
-  const Pose predicted = Predicted(frame.timestamp_s);
+TrackResult ObjectTracker::Follow(const RgbdFrame& frame) { return FollowFrom(frame, Predicted(frame.timestamp_s)); }
+
+TrackResult ObjectTracker::FollowFrom(const RgbdFrame& frame, const Pose& predicted) {
   // The template: what the view nearest the camera's direction sees of the model.
   const Eigen::Vector3f camera_model = predicted.inverse().translation();
   const std::size_t view = model_->NearestView(camera_model - model_->center_model);
@@ -61,7 +66,7 @@ TrackResult ObjectTracker::Follow(const RgbdFrame& frame) {
 
   TrackResult result;
   const int n_in_view = icp.n_candidates - icp.n_occluded;
-  result.quality = n_in_view > 0 ? static_cast<float>(icp.n_correspondences) / static_cast<float>(n_in_view) : 0.0F;
+  result.quality = n_in_view > 0 ? static_cast<float>(icp.n_inliers) / static_cast<float>(n_in_view) : 0.0F;
   result.rms_m = icp.rms_residual_m;
   result.n_correspondences = icp.n_correspondences;
   result.n_occluded = icp.n_occluded;
@@ -70,6 +75,39 @@ TrackResult ObjectTracker::Follow(const RgbdFrame& frame) {
   result.valid = icp.n_correspondences >= icp_.min_correspondences && result.quality >= params_.min_quality &&
                  result.rms_m <= params_.max_rms_m;
   return result;
+}
+
+// Depth cannot see a turn about an axis of symmetry (a mug's, with its handle hidden): ICP
+// keeps whatever turn it had. Now and then, and after a detection, the pose is tried turned
+// about the model's z axis in steps; the best replaces it when clearly better.
+void ObjectTracker::RecheckTurn(const RgbdFrame& frame, TrackResult& result) {
+  const int n_turns = static_cast<int>(std::lround(360.0F / params_.recheck_step_deg));
+  TrackResult best = result;  // of all turns, the current one (k = 0) included
+  float runner_up_quality = -1.0F;
+  for (int k = 1; k < n_turns; ++k) {
+    Pose turned = result.camera_T_model;
+    turned.linear() = turned.linear() *
+                      Eigen::AngleAxisf(static_cast<float>(k) * params_.recheck_step_deg * 3.14159265F / 180.0F,
+                                        Eigen::Vector3f::UnitZ())
+                          .toRotationMatrix();
+    const TrackResult candidate = FollowFrom(frame, turned);
+    if (!candidate.valid) continue;
+    if (candidate.quality > best.quality) {
+      runner_up_quality = best.quality;
+      best = candidate;
+    } else {
+      runner_up_quality = std::max(runner_up_quality, candidate.quality);
+    }
+  }
+  ambiguous_ = best.quality - runner_up_quality < params_.recheck_min_gain;
+  if (best.quality >= result.quality + params_.recheck_min_gain) {
+    const bool detected = result.detected;
+    const float score = result.detect_score;
+    result = best;
+    result.detected = detected;
+    result.detect_score = score;
+    result.turned = true;
+  }
 }
 
 std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const std::optional<Plane>& ground_camera) {
@@ -122,18 +160,22 @@ TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Pl
       result = Follow(frame);
       result.detected = true;
       result.detect_score = found->score;
-      if (!result.valid) {  // the detector's own verification passed: trust its pose this once
-        result.camera_T_model = found->camera_T_model;
-        result.valid = true;
+      if (result.valid) {
+        state_ = TrackState::kTracking;
+        frames_lost_ = 0;
       }
-      state_ = TrackState::kTracking;
-      frames_lost_ = 0;
     } else {
       result = TrackResult{};
     }
   }
+  if (result.valid && params_.recheck_interval_frames > 0 &&
+      (result.detected || ++frames_since_recheck_ >= params_.recheck_interval_frames)) {
+    frames_since_recheck_ = 0;
+    RecheckTurn(frame, result);
+  }
+  result.ambiguous = ambiguous_;
   if (result.valid) {
-    if (!result.detected) {
+    if (!result.detected && !result.turned) {
       const auto dt_s = static_cast<float>(frame.timestamp_s - last_timestamp_s_);
       if (dt_s > 0.0F) {
         // Of the centre, and the turn about it, smoothed over frames: ICP's frame-to-frame

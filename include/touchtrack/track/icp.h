@@ -29,6 +29,8 @@ struct IcpParams {
   float max_distance_m = 0.02F;        // a projective pair farther apart (along the ray) is no correspondence
   float occluder_margin_m = 0.01F;     // a measured point this much nearer the camera than the model is an occluder
   float huber_m = 0.003F;              // residuals beyond this get weight huber / |r|
+  float inlier_distance_m = 0.003F;    // a pair is an inlier when its depths differ by at most this
+  float inlier_distance_quad_per_m = 0.003F;  //   + this × z² (the Kinect's noise and steps grow as z²)
   float min_normal_dot = 0.17F;        // template points whose normal faces away from the ray (cos) are skipped
   int min_correspondences = 30;        // fewer: the result is not converged (no update)
   float stop_translation_m = 1e-5F;    // an update smaller than this and …
@@ -44,6 +46,10 @@ struct IcpParams {
     v("max_distance_m", max_distance_m, ParamRange{0.001, 0.5}, "model and measured point farther apart are no pair");
     v("occluder_margin_m", occluder_margin_m, ParamRange{0.001, 0.5},
       "a measured point this much nearer than the model is an occluder, not a pair");
+    v("inlier_distance_m", inlier_distance_m, ParamRange{0.0001, 0.1},
+      "constant part of the depth gap within which a pair is an inlier (the tracking quality)");
+    v("inlier_distance_quad_per_m", inlier_distance_quad_per_m, ParamRange{0.0, 0.1},
+      "part of that gap growing with depth squared");
     v("huber_m", huber_m, ParamRange{0.0001, 0.1}, "Huber threshold of the point-to-plane residual");
     v("min_normal_dot", min_normal_dot, ParamRange{0.0, 1.0}, "skip template points seen at a grazing angle (cos)");
     v("min_correspondences", min_correspondences, ParamRange{6, 100000}, "fewer pairs: no update");
@@ -74,6 +80,7 @@ struct IcpResult {
   int n_candidates = 0;               // template points facing the camera and in the image (last iteration)
   int n_correspondences = 0;          // of them with a measured point within max_distance_m
   int n_occluded = 0;                 // of them behind an occluder
+  int n_inliers = 0;                  // of the correspondences, those whose depths agree within the inlier distance
   float rms_residual_m = 0.0F;        // point-to-plane, over the correspondences
   Eigen::Matrix<float, 6, 6> hessian = Eigen::Matrix<float, 6, 6>::Zero();  // JᵀWJ of the last iteration (twist: translation, rotation)
 };

@@ -10,7 +10,7 @@
 // from the view nearest the camera's direction (PreparedModel's per-view visibility, so the
 // far side of a handle is not in it), point-to-plane ICP against the organised depth image
 // (track/icp.h), occluders (a hand) excluded. Quality = share of the template points in
-// view that found a measured partner; below min_quality (or an RMS above max_rms_m) the
+// view whose measured depth agrees with the model (ICP's inliers); below min_quality (or an RMS above max_rms_m) the
 // object is lost.
 #pragma once
 
@@ -49,6 +49,9 @@ struct TrackerParams {
   int lost_frames_before_global = 5;    // frames of re-detection near the last pose before searching everywhere
   float near_radius_ratio = 1.5F;       // the crop for re-detection near the last pose: this × diameter around it
   int detect_interval_frames = 1;       // while detecting, run the detector every this many frames
+  int recheck_interval_frames = 10;     // while tracking, try turns about the model's z axis this often (0: never)
+  float recheck_step_deg = 30.0F;       //   in these steps (a mug's handle: the turn depth sees only with it)
+  float recheck_min_gain = 0.03F;       //   and take the best turn when its quality is higher by this
 
   template <class Visitor>
   void VisitFields(Visitor& v) {
@@ -66,6 +69,11 @@ struct TrackerParams {
       "frames of re-detection near the last pose before the detector searches the whole frame");
     v("near_radius_ratio", near_radius_ratio, ParamRange{0.1, 100.0},
       "radius of the crop for re-detection near the last pose, × the model's diameter");
+    v("recheck_interval_frames", recheck_interval_frames, ParamRange{0, 100000},
+      "while tracking, every this many frames, test turns about the model's z axis (0: never)");
+    v("recheck_step_deg", recheck_step_deg, ParamRange{1.0, 180.0}, "step of those turns");
+    v("recheck_min_gain", recheck_min_gain, ParamRange{0.0, 1.0},
+      "a turn replaces the pose when its quality is higher by this; none is: the turn is ambiguous");
     v("detect_interval_frames", detect_interval_frames, ParamRange{1, 100000},
       "while not tracking, run the detector every this many frames (it costs tens of ms)");
   }
@@ -81,6 +89,8 @@ struct TrackResult {
   int n_occluded = 0;         // template points behind an occluder (a hand)
   int icp_iterations = 0;
   bool detected = false;      // the pose came from the detector this frame
+  bool ambiguous = false;     // the last turn test found the turn about the z axis undetermined (handle hidden)
+  bool turned = false;        // the turn test replaced the pose this frame
   float detect_score = 0.0F;  // its score, when detected
   double time_s = 0.0;        // this object's work in this frame
 };
@@ -102,6 +112,8 @@ class ObjectTracker {
 
  private:
   [[nodiscard]] TrackResult Follow(const RgbdFrame& frame);
+  [[nodiscard]] TrackResult FollowFrom(const RgbdFrame& frame, const Pose& camera_T_model_start);
+  void RecheckTurn(const RgbdFrame& frame, TrackResult& result);
   [[nodiscard]] std::optional<DetectInstance> Find(const RgbdFrame& frame, const std::optional<Plane>& ground_camera);
   [[nodiscard]] Pose Predicted(double timestamp_s) const;
 
@@ -117,6 +129,8 @@ class ObjectTracker {
   bool has_velocity_ = false;
   int frames_lost_ = 0;
   int frames_since_detect_ = 0;
+  int frames_since_recheck_ = 0;
+  bool ambiguous_ = false;
 };
 
 }  // namespace touchtrack

@@ -1,0 +1,192 @@
+// The tracker's state machine and the pipeline on simulated sequences with the full
+// Kinect v1 sensor model: it finds the object, follows it along the thesis' track within
+// millimetres, finds it again after it left the view, and follows two objects at once.
+#include "touchtrack/track/tracker.h"
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "touchtrack/core/error.h"
+#include "touchtrack/detect/object_model.h"
+#include "touchtrack/pipeline/pipeline.h"
+#include "touchtrack/sim/frame_simulator.h"
+#include "touchtrack/sim/procedural_duck.h"
+#include "touchtrack/sim/procedural_mug.h"
+#include "touchtrack/sim/static_scene.h"
+#include "touchtrack/sim/stress_scenarios.h"
+#include "touchtrack/sim/track_study.h"
+
+namespace touchtrack {
+namespace {
+
+// Frames of one scene of a scenario through the full sensor model, one at a time.
+class ScenarioFrames {
+ public:
+  ScenarioFrames(const Scenario& scenario, std::uint64_t seed)
+      : scenario_(scenario),
+        simulator_(CameraIntrinsics::KinectV1(), RenderParams{}, scenario.SensorFor(0, WithSeed(seed))) {}
+
+  [[nodiscard]] int size() const { return scenario_.scenes().front().n_frames; }
+  const RgbdFrame& Frame(int i) {
+    scenario_.Frame(0, i, world_);
+    if (world_.light_camera_m) simulator_.set_light_camera_m(*world_.light_camera_m);
+    simulator_.SimulateInto(world_.objects, world_.planes, i, world_.timestamp_s, frame_);
+    return frame_;
+  }
+  [[nodiscard]] const ScenarioFrame& world() const { return world_; }
+
+ private:
+  static KinectSensorParams WithSeed(std::uint64_t seed) {
+    KinectSensorParams sensor;
+    sensor.seed = seed;
+    return sensor;
+  }
+  const Scenario& scenario_;
+  FrameSimulator simulator_;
+  ScenarioFrame world_;
+  RgbdFrame frame_;
+};
+
+const PreparedModel& MugModel() {
+  static const PreparedModel model = Prepare(MakeMug());
+  return model;
+}
+
+float CentreErrorM(const PreparedModel& model, const Pose& estimate, const Pose& truth) {
+  return (estimate * model.center_model - truth * model.center_model).norm();
+}
+
+TEST(TrackerTest, FollowsTheMugAlongTheThesisTrackWithinMillimetres) {
+  TrackStudyParams study;
+  study.n_orientations = 1;
+  study.n_directions = 1;
+  study.laps = 0.25F;  // about 160 frames
+  const TrackStudyScenario scenario({ScenarioModel{1, "mug", MakeMug()}}, study);
+  ScenarioFrames frames(scenario, 7);
+  Pipeline pipeline({{&MugModel(), "mug"}}, PipelineParams{});
+  int n_valid = 0;
+  int n_tracking = 0;
+  double sum_error_m = 0.0;
+  float max_error_m = 0.0F;
+  float max_axis_deg = 0.0F;
+  for (int i = 0; i < frames.size(); ++i) {
+    const FrameResult result = pipeline.Process(frames.Frame(i));
+    ASSERT_EQ(result.objects.size(), 1U);
+    const TrackResult& track = result.objects.front().track;
+    n_tracking += track.state == TrackState::kTracking ? 1 : 0;
+    if (!track.valid) continue;
+    ++n_valid;
+    // The mug's model origin is on its axis, at the bottom: its position and the axis are
+    // what depth determines (the turn about the axis only while the handle is in view).
+    const Pose& truth = frames.world().truth.front().camera_T_model;
+    const float error_m = (track.camera_T_model.translation() - truth.translation()).norm();
+    sum_error_m += error_m;
+    max_error_m = std::max(max_error_m, error_m);
+    max_axis_deg = std::max(max_axis_deg, std::acos(std::min(1.0F, track.camera_T_model.linear().col(2).dot(
+                                                                     truth.linear().col(2)))) * 180.0F / 3.14159265F);
+  }
+  // Found in the first frames and never lost for long; within a few millimetres.
+  EXPECT_GE(n_valid, frames.size() - 3);
+  EXPECT_GE(n_tracking, frames.size() - 5);
+  EXPECT_LT(sum_error_m / n_valid, 0.004);
+  EXPECT_LT(max_error_m, 0.015F);
+  EXPECT_LT(max_axis_deg, 5.0F);
+}
+
+TEST(TrackerTest, FindsTheObjectAgainWithinASecondOfItsReturn) {
+  StressParams stress;
+  stress.n_frames = 240;
+  const std::unique_ptr<Scenario> scenario = MakeStressScenario(StressKind::kLeaveView, ScenarioModel{1, "mug", MakeMug()}, stress);
+  ScenarioFrames frames(*scenario, 3);
+  ObjectTracker tracker(MugModel(), TrackerParams{}, IcpParams{}, DetectParams{});
+  const CameraIntrinsics intrinsics = CameraIntrinsics::KinectV1();
+  bool was_out = false;
+  int frames_back = -1;       // since the object is (mostly) back in view
+  int recovered_after = -1;   // frames from its return to a valid pose near the truth
+  bool lost_while_out = false;
+  for (int i = 0; i < frames.size(); ++i) {
+    const RgbdFrame& frame = frames.Frame(i);
+    const TrackResult track = tracker.Update(frame, std::nullopt);
+    const Pose& truth = frames.world().truth.front().camera_T_model;
+    const Eigen::Vector3f centre = truth * MugModel().center_model;
+    const float u = intrinsics.fx_px * centre.x() / centre.z() + intrinsics.cx_px;
+    const bool in_view = u > 40.0F && u < static_cast<float>(intrinsics.width_px) - 40.0F;
+    if (!in_view && i > 0) {
+      was_out = true;
+      lost_while_out = lost_while_out || track.state != TrackState::kTracking;
+      frames_back = -1;
+      continue;
+    }
+    if (!was_out) continue;
+    ++frames_back;
+    if (recovered_after < 0 && track.valid && CentreErrorM(MugModel(), track.camera_T_model, truth) < 0.01F) {
+      recovered_after = frames_back;
+    }
+  }
+  ASSERT_TRUE(was_out) << "the scenario should take the mug out of the view";
+  EXPECT_TRUE(lost_while_out);
+  ASSERT_GE(recovered_after, 0) << "never found again";
+  EXPECT_LE(recovered_after, 30);  // 1 s at 30 Hz
+}
+
+TEST(PipelineTest, TracksTwoObjectsInOneSceneEachWithItsOwnId) {
+  const Mesh mug = MakeMug();
+  const Mesh duck = MakeDuck();
+  const PreparedModel duck_model = Prepare(duck);
+  const StaticScene scene = MakeStaticScene(mug, StaticSceneParams{});
+  // The duck 15 cm beside the mug, on the same table.
+  const Pose world_T_camera = scene.world_T_camera;
+  const Pose world_T_mug = world_T_camera * scene.camera_T_model;
+  Pose world_T_duck = world_T_mug;
+  world_T_duck.translation() += world_T_mug.linear() * Eigen::Vector3f(0.0F, 0.15F, 0.0F);
+  world_T_duck.translation().z() += BoundingBox(mug.vertices).min.z() - BoundingBox(duck.vertices).min.z();
+  const Pose camera_T_duck = world_T_camera.inverse() * world_T_duck;
+  const std::vector<SceneObject> objects = {{&mug, scene.camera_T_model, Rgb8{30, 40, 120}, 1},
+                                            {&duck, camera_T_duck, Rgb8{220, 200, 40}, 2}};
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  Pipeline pipeline({{&MugModel(), "mug"}, {&duck_model, "duck"}}, PipelineParams{});
+  RgbdFrame frame;
+  for (int i = 0; i < 10; ++i) {
+    simulator.SimulateInto(objects, {scene.table}, i, i / 30.0, frame);
+    const FrameResult result = pipeline.Process(frame);
+    ASSERT_EQ(result.objects.size(), 2U);
+    EXPECT_EQ(result.objects[0].id, 1);
+    EXPECT_EQ(result.objects[0].name, "mug");
+    EXPECT_EQ(result.objects[1].id, 2);
+    EXPECT_EQ(result.objects[1].name, "duck");
+    if (i < 2) continue;  // found in the first frames
+    ASSERT_TRUE(result.objects[0].track.valid) << "frame " << i;
+    ASSERT_TRUE(result.objects[1].track.valid) << "frame " << i;
+    EXPECT_EQ(result.objects[0].track.state, TrackState::kTracking);
+    EXPECT_LT(CentreErrorM(MugModel(), result.objects[0].track.camera_T_model, scene.camera_T_model), 0.005F);
+    EXPECT_LT(CentreErrorM(duck_model, result.objects[1].track.camera_T_model, camera_T_duck), 0.005F);
+  }
+}
+
+TEST(PipelineTest, StartsFromAGivenPoseAndRejectsBadObjects) {
+  const StaticScene scene = MakeStaticScene(MakeMug(), StaticSceneParams{});
+  const Mesh mug = MakeMug();
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  RgbdFrame frame;
+  simulator.SimulateInto({{&mug, scene.camera_T_model, Rgb8{30, 40, 120}, 1}}, {scene.table}, 0, 0.0, frame);
+  Pipeline pipeline({{&MugModel(), "mug"}}, PipelineParams{});
+  Pose start = scene.camera_T_model;
+  start.translation() += Eigen::Vector3f(0.006F, -0.004F, 0.005F);
+  pipeline.StartTracking(1, start, 0.0);
+  const FrameResult result = pipeline.Process(frame);
+  const TrackResult& track = result.objects.front().track;
+  EXPECT_TRUE(track.valid);
+  EXPECT_FALSE(track.detected);
+  EXPECT_EQ(track.state, TrackState::kTracking);
+  EXPECT_LT(CentreErrorM(MugModel(), track.camera_T_model, scene.camera_T_model), 0.003F);
+  EXPECT_FALSE(result.has_ground_plane);  // tracking needs no plane fit
+  EXPECT_THROW(pipeline.StartTracking(2, start, 0.0), Error);
+  EXPECT_THROW(Pipeline({}, PipelineParams{}), Error);
+  EXPECT_EQ(TrackStateName(TrackState::kLost), "lost");
+}
+
+}  // namespace
+}  // namespace touchtrack
