@@ -2,7 +2,7 @@
 # touchtrack set-up on Debian 12, as root (or with sudo). Idempotent, and quick when
 # nothing changed: it installs only missing packages and rebuilds only what changed.
 #
-#   ./setup.sh          install what is missing, build Release, run the main job on the built-in example
+#   ./setup.sh          install what is missing, build Release, run the main job (touchtrack demo)
 #   ./setup.sh test     install what is missing, build, run the test suite
 #   ./setup.sh build    install what is missing and build, nothing else
 set -euo pipefail
@@ -48,7 +48,7 @@ fi
 
 case "$mode" in
   demo)
-    ./build/release/apps/touchtrack/touchtrack info data/models/mug.ply
+    ./build/release/apps/touchtrack/touchtrack demo
     ;;
   test)
     ctest --preset release -j "$jobs"
