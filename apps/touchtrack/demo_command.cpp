@@ -28,6 +28,7 @@ struct Options {
   float laps = 0.5F;
   bool ideal = false;
   std::uint64_t seed = 1;
+  std::string tracker = "default";
   CacheOptions cache;
 };
 
@@ -62,14 +63,17 @@ void Run(const Options& o) {
   sensor.seed = o.seed;
   sensor = scenario.SensorFor(0, sensor);
   const ScenarioScene& scene = scenario.scenes().front();
-  std::printf("touchtrack demo: the %s on the thesis' track (§4.2), %.2f laps, %d frames at %.0f Hz, %s\n",
+  std::printf("touchtrack demo: the %s on the thesis' track (§4.2), %.2f laps, %d frames at %.0f Hz, %s%s\n",
               model.name.c_str(), static_cast<double>(o.laps), scene.n_frames, scene.rate_hz,
-              o.ideal ? "ideal sensor" : "full Kinect v1 sensor model");
+              o.ideal ? "ideal sensor" : "full Kinect v1 sensor model",
+              o.tracker == "thesis" ? ", the thesis' tracker" : "");
 
   const Clock::time_point prepare_start = Clock::now();
   const PreparedModel prepared = PrepareModel(model, PrepareParams{}, o.cache);
   const double prepare_s = Seconds(prepare_start);
-  Pipeline pipeline({{&prepared, model.name}}, PipelineParams{});
+  PipelineParams pipeline_params;
+  pipeline_params.tracker_kind = ParseTrackerKind(o.tracker, "--tracker");
+  Pipeline pipeline({{&prepared, model.name}}, pipeline_params);
   FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, sensor);
 
   ScenarioFrame world;
@@ -115,10 +119,12 @@ void Run(const Options& o) {
   }
   std::printf("rotation θ (Eq. 4.2) %.4f ± %.4f; angle %.2f ± %.2f°, max %.2f°\n", summary.theta.mean_abs,
               summary.theta.sd_abs, summary.angle_deg.mean_abs, summary.angle_deg.sd_abs, summary.angle_deg.max_abs);
-  std::printf("rotation error median %.1f° in the %zu frames where the turn was determined (handle in view), "
+  if (pipeline_params.tracker_kind == TrackerKind::kDefault) {
+    std::printf("rotation error median %.1f° in the %zu frames where the turn was determined (handle in view), "
               "%.1f° in the %zu where it was not\n",
               Percentile(angle_seen_deg, 0.5), angle_seen_deg.size(), Percentile(angle_ambiguous_deg, 0.5),
               angle_ambiguous_deg.size());
+  }
   const double track_median = Percentile(track_ms, 0.5);
   std::printf("\nspeed (this machine): tracking %.2f ms a frame median (%.0f fps), %.2f ms p90; detection %.0f ms; "
               "model preparation %.2f s; simulating %.2f ms a frame\n",
@@ -134,6 +140,8 @@ void AddDemoCommand(CLI::App& app) {
   CLI::App* demo = app.add_subcommand("demo", "The built-in example: the mug on the thesis' track, simulated, tracked, scored");
   demo->add_option("--object", o->object, "mug or duck")->default_str("mug");
   demo->add_option("--laps", o->laps, "laps of the track (one is about 21 s)")->default_str("0.5")->check(CLI::Range(0.01, 10.0));
+  demo->add_option("--tracker", o->tracker, "default (ours) or thesis (the thesis' crop and point-to-point ICP)")
+      ->default_str("default");
   demo->add_flag("--ideal", o->ideal, "an ideal sensor: every effect of the sensor model off");
   demo->add_option("--seed", o->seed, "seed of the sensor noise and the motion capture's jitter")->default_str("1");
   AddCacheOptions(*demo, o->cache);

@@ -22,6 +22,8 @@
 #include "touchtrack/sim/stress_scenarios.h"
 #include "touchtrack/sim/touch_study.h"
 #include "touchtrack/track/icp.h"
+#include "touchtrack/track/thesis_tracker.h"
+#include "touchtrack/track/tracker.h"
 #include "touchtrack/sim/track_study.h"
 
 namespace touchtrack::app {
@@ -40,6 +42,8 @@ std::vector<ParamInfo> AllParams() {
   append(DescribeParams<PrepareParams>());
   append(DescribeParams<DetectParams>());
   append(DescribeParams<IcpParams>());
+  append(DescribeParams<TrackerParams>());
+  append(DescribeParams<ThesisTrackerParams>());
   append(DescribeParams<MugParams>());
   append(DescribeParams<DuckParams>());
   append(DescribeParams<HandParams>());

@@ -38,6 +38,7 @@ struct Options {
   std::string bop_csv;
   std::string space = "thesis";
   std::string init = "detect";
+  std::string tracker = "default";
   std::optional<int> scene_id;
   CacheOptions cache;
   std::vector<std::string> settings;
@@ -91,7 +92,9 @@ void Run(const Options& o) {
   PipelineParams params;
   PrepareParams prepare;
   PlaneFromPixelsParams pixel_params;
-  ApplyStageSettings(o.settings, "--set", params.tracker, params.icp, params.detect, params.ground, prepare, pixel_params);
+  ApplyStageSettings(o.settings, "--set", params.tracker, params.icp, params.thesis, params.detect, params.ground, prepare,
+                     pixel_params);
+  params.tracker_kind = ParseTrackerKind(o.tracker, "--tracker");
   const PlaneChoice plane = ParsePlane(o.plane);
   params.fit_ground_plane = plane.kind == PlaneChoice::Kind::kAuto;
   const OutputFrame space = ParseOutputFrame(o.space, "--space");
@@ -202,12 +205,14 @@ void AddTrackCommand(CLI::App& app) {
   track->add_option("--tum", o->tum, "write each object's trajectory (TUM: camera_T_model, metres; per object with several)");
   track->add_option("--bop-csv", o->bop_csv, "write every frame's poses in the BOP results format (score = quality)");
   track->add_option("--space", o->space, "output space of the JSON poses: thesis or opencv")->default_str("thesis");
+  track->add_option("--tracker", o->tracker, "default (ours) or thesis (the thesis' crop and point-to-point ICP)")
+      ->default_str("default");
   track->add_option("--init", o->init, "detect (find the objects) or truth (start from the first frame's ground truth)")
       ->default_str("detect");
   track->add_option("--scene-id", o->scene_id, "scene_id in --bop-csv (default: the scene folder's number, else 0)");
   AddCacheOptions(*track, o->cache);
   track->add_option("--set", o->settings,
-                    "a parameter, stage.name=value, of track.tracker, track.icp, detect, scene.ground_plane, detect.prepare "
+                    "a parameter, stage.name=value, of track.tracker, track.icp, track.thesis, detect, scene.ground_plane, detect.prepare "
                     "or scene.plane_from_pixels (see touchtrack params track)");
   track->callback([o] { Run(*o); });
 }

@@ -96,6 +96,38 @@ TEST(TrackerTest, FollowsTheMugAlongTheThesisTrackWithinMillimetres) {
   EXPECT_LT(max_axis_deg, 5.0F);
 }
 
+// The thesis' tracker on the same run: it follows the mug too, with the centimetre errors
+// the thesis reports (Table 4.2: 4-29 mm), several times those of ours.
+TEST(TrackerTest, TheThesisTrackerFollowsWithCentimetreErrorsOursWithMillimetres) {
+  TrackStudyParams study;
+  study.n_orientations = 1;
+  study.n_directions = 1;
+  study.laps = 0.1F;
+  const TrackStudyScenario scenario({ScenarioModel{1, "mug", MakeMug()}}, study);
+  double mean_error_m[2] = {0.0, 0.0};
+  for (const TrackerKind kind : {TrackerKind::kDefault, TrackerKind::kThesis}) {
+    ScenarioFrames frames(scenario, 5);
+    PipelineParams params;
+    params.tracker_kind = kind;
+    Pipeline pipeline({{&MugModel(), "mug"}}, params);
+    double sum_m = 0.0;
+    int n_valid = 0;
+    for (int i = 0; i < frames.size(); ++i) {
+      const TrackResult track = pipeline.Process(frames.Frame(i)).objects.front().track;
+      if (!track.valid) continue;
+      ++n_valid;
+      sum_m += (track.camera_T_model.translation() - frames.world().truth.front().camera_T_model.translation()).norm();
+    }
+    ASSERT_GE(n_valid, frames.size() - 3) << TrackerKindName(kind);
+    mean_error_m[kind == TrackerKind::kThesis ? 1 : 0] = sum_m / n_valid;
+  }
+  EXPECT_LT(mean_error_m[0], 0.004);
+  EXPECT_LT(mean_error_m[1], 0.04);  // it follows the mug
+  EXPECT_GT(mean_error_m[1], 2.0 * mean_error_m[0]);
+  EXPECT_EQ(ParseTrackerKind("thesis", "--tracker"), TrackerKind::kThesis);
+  EXPECT_THROW((void)ParseTrackerKind("kalman", "--tracker"), Error);
+}
+
 TEST(TrackerTest, FindsTheObjectAgainWithinASecondOfItsReturn) {
   StressParams stress;
   stress.n_frames = 240;

@@ -6,8 +6,10 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "touchtrack/core/rgbd_frame.h"
@@ -15,6 +17,7 @@
 #include "touchtrack/detect/object_model.h"
 #include "touchtrack/scene/ground_plane.h"
 #include "touchtrack/track/icp.h"
+#include "touchtrack/track/thesis_tracker.h"
 #include "touchtrack/track/tracker.h"
 
 namespace touchtrack {
@@ -24,8 +27,18 @@ struct PipelineObject {
   std::string name;                      // "mug", a model file's stem
 };
 
+enum class TrackerKind {
+  kDefault,  // ObjectTracker: ours
+  kThesis,   // ThesisTracker: the thesis' crop, normal-test template and point-to-point ICP
+};
+// "default" or "thesis"; Parse throws Error naming `flag` for anything else.
+[[nodiscard]] std::string_view TrackerKindName(TrackerKind kind);
+[[nodiscard]] TrackerKind ParseTrackerKind(std::string_view text, std::string_view flag);
+
 struct PipelineParams {
+  TrackerKind tracker_kind = TrackerKind::kDefault;
   TrackerParams tracker;
+  ThesisTrackerParams thesis;
   IcpParams icp;
   DetectParams detect;
   GroundPlaneParams ground;             // the automatic fit, when no plane is given
@@ -69,7 +82,7 @@ class Pipeline {
  private:
   std::vector<PipelineObject> objects_;
   PipelineParams params_;
-  std::vector<ObjectTracker> trackers_;
+  std::vector<std::unique_ptr<Tracker>> trackers_;
 };
 
 }  // namespace touchtrack

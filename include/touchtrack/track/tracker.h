@@ -95,20 +95,28 @@ struct TrackResult {
   double time_s = 0.0;        // this object's work in this frame
 };
 
-class ObjectTracker {
+// What the pipeline needs of a tracker: ours (ObjectTracker) or the thesis' baseline
+// (ThesisTracker, track/thesis_tracker.h).
+class Tracker {
+ public:
+  virtual ~Tracker() = default;
+  // Follows the object into `frame`. `ground_camera`: the supporting plane, for detection
+  // (none: the detector fits one when its parameters say so).
+  [[nodiscard]] virtual TrackResult Update(const RgbdFrame& frame, const std::optional<Plane>& ground_camera) = 0;
+  // Starts tracking from a known pose (skips detection), as at frame `timestamp_s`.
+  virtual void Start(const Pose& camera_T_model, double timestamp_s) = 0;
+  [[nodiscard]] virtual TrackState state() const = 0;
+};
+
+class ObjectTracker final : public Tracker {
  public:
   // `model` is referenced and must outlive the tracker.
   ObjectTracker(const PreparedModel& model, const TrackerParams& params, const IcpParams& icp,
                 const DetectParams& detect);
 
-  // Follows the object into `frame`. `ground_camera`: the supporting plane, for detection
-  // (none: the detector fits one when its parameters say so).
-  [[nodiscard]] TrackResult Update(const RgbdFrame& frame, const std::optional<Plane>& ground_camera);
-
-  // Starts tracking from a known pose (skips detection), as at frame `timestamp_s`.
-  void Start(const Pose& camera_T_model, double timestamp_s);
-
-  [[nodiscard]] TrackState state() const { return state_; }
+  [[nodiscard]] TrackResult Update(const RgbdFrame& frame, const std::optional<Plane>& ground_camera) override;
+  void Start(const Pose& camera_T_model, double timestamp_s) override;
+  [[nodiscard]] TrackState state() const override { return state_; }
 
  private:
   [[nodiscard]] TrackResult Follow(const RgbdFrame& frame);
