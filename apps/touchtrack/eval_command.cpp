@@ -14,12 +14,14 @@
 #include "touchtrack/commands.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/eval/absolute_orientation.h"
+#include "touchtrack/eval/error_curves.h"
 #include "touchtrack/eval/pose_matching.h"
 #include "touchtrack/eval/tracking_error.h"
 #include "touchtrack/io/atomic_file.h"
 #include "touchtrack/io/sequence.h"
 #include "touchtrack/io/trajectory.h"
 #include "touchtrack/model_argument.h"
+#include "touchtrack/svg_plot.h"
 
 namespace touchtrack::app {
 namespace {
@@ -57,6 +59,64 @@ nlohmann::json StatsJson(const ErrorStats& s) {
   return {{"mean_abs", s.mean_abs}, {"sd_abs", s.sd_abs}, {"max_abs", s.max_abs}, {"accuracy_eq_4_1", s.accuracy}, {"n", s.n}};
 }
 
+nlohmann::json BinsJson(const std::vector<ErrorBin>& bins) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ErrorBin& b : bins) {
+    out.push_back({{"low", b.low},
+                   {"high", b.high},
+                   {"n", b.n},
+                   {"mean_abs", {b.mean_abs_axis[0], b.mean_abs_axis[1], b.mean_abs_axis[2]}},
+                   {"mean_abs_distance", b.mean_abs_distance},
+                   {"mean_angle_deg", b.mean_angle_deg}});
+  }
+  return out;
+}
+
+// Per variable: the position error per axis and the rotation error, binned (lines) over
+// the per-frame |position error| (dots).
+void WriteErrorPlots(const std::vector<ErrorSample>& samples, int n_bins, const std::filesystem::path& folder) {
+  std::filesystem::create_directories(folder);
+  const struct {
+    ErrorVariable variable;
+    const char* name;
+    const char* label;
+    double scale;  // of the samples' unit to the plot's
+  } variables[] = {{ErrorVariable::kDistance, "distance", "distance from the camera (mm)", 1.0},
+                   {ErrorVariable::kAngularSpeed, "angular_speed", "angular speed seen from the camera (rad/s)", 1.0}};
+  for (const auto& v : variables) {
+    const std::vector<ErrorBin> bins = BinErrors(samples, v.variable, n_bins);
+    PlotSeries frames{"|error|, frames", "#999999", {}, {}, true};
+    for (const ErrorSample& s : samples) {
+      frames.x.push_back(v.variable == ErrorVariable::kDistance ? s.distance : s.angular_speed_rad_s);
+      frames.y.push_back(s.position_error.norm());
+    }
+    std::vector<PlotSeries> position = {frames};
+    const char* axes[] = {"X", "Y", "Z"};
+    const char* colors[] = {"#d62728", "#2ca02c", "#1f77b4"};
+    PlotSeries angle{"rotation", "#9467bd", {}, {}, false};
+    for (std::size_t k = 0; k < 3; ++k) {
+      PlotSeries axis{std::string("mean |") + axes[k] + "|", colors[k], {}, {}, false};
+      for (const ErrorBin& b : bins) {
+        if (b.n == 0) continue;
+        axis.x.push_back(0.5 * (b.low + b.high) * v.scale);
+        axis.y.push_back(b.mean_abs_axis[k]);
+      }
+      position.push_back(std::move(axis));
+    }
+    for (const ErrorBin& b : bins) {
+      if (b.n == 0) continue;
+      angle.x.push_back(0.5 * (b.low + b.high) * v.scale);
+      angle.y.push_back(b.mean_angle_deg);
+    }
+    WriteFileAtomically(folder / (std::string("position_error_vs_") + v.name + ".svg"),
+                        LinePlotSvg(std::string("Position error against ") + v.label, v.label, "error (mm)", position),
+                        FileSync::kToDisk);
+    WriteFileAtomically(folder / (std::string("rotation_error_vs_") + v.name + ".svg"),
+                        LinePlotSvg(std::string("Rotation error against ") + v.label, v.label, "mean angle (°)", {angle}),
+                        FileSync::kToDisk);
+  }
+}
+
 }  // namespace
 
 void AddEvalCommand(CLI::App& app) {
@@ -66,6 +126,8 @@ void AddEvalCommand(CLI::App& app) {
     std::string align;
     std::string model;
     std::string json;
+    std::string plots;
+    int n_bins = 10;
     int obj_id = 0;
     double max_gap_s = 0.02;
   };
@@ -83,6 +145,10 @@ void AddEvalCommand(CLI::App& app) {
   eval->add_option("--max-gap", o->max_gap_s, "seconds: an estimate farther in time from a truth sample is no match")
       ->default_str("0.02");
   eval->add_option("--json", o->json, "write the figures as JSON to this file");
+  eval->add_option("--plots", o->plots,
+                   "write the error against distance and against angular speed (the thesis' Figures 4.6-4.12) as SVG files "
+                   "into this folder");
+  eval->add_option("--bins", o->n_bins, "bins of distance and of angular speed")->default_str("10")->check(CLI::Range(1, 1000));
   eval->callback([o] {
     const std::filesystem::path truth_path(o->truth);
     const bool truth_is_bop = std::filesystem::is_directory(truth_path);
@@ -92,11 +158,13 @@ void AddEvalCommand(CLI::App& app) {
     // Into the truth's frame: through the thesis' space (OpenCV turned 180° about x) and
     // the alignment of the calibration pairs.
     std::optional<AbsoluteOrientation> alignment;
+    Eigen::Isometry3d camera_T_truth_frame = Eigen::Isometry3d::Identity();
     if (!o->align.empty()) {
       alignment = AlignPointPairs(ReadPointPairs(o->align));
       Eigen::Isometry3d thesis_T_camera = Eigen::Isometry3d::Identity();
       thesis_T_camera.linear() = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
       for (TimedPose& sample : estimate) sample.pose = alignment->b_T_a * thesis_T_camera * sample.pose;
+      camera_T_truth_frame = (alignment->b_T_a * thesis_T_camera).inverse();
     } else if (!truth_is_bop) {
       throw Error("eval: --truth " + o->truth + " is a trajectory in its own frame; give --align PAIRS to compare in it");
     }
@@ -160,6 +228,14 @@ void AddEvalCommand(CLI::App& app) {
       report["add_s"] = StatsJson(add_s_stats);
       report["add_success"] = static_cast<double>(n_add_ok) / n;
       report["add_s_success"] = static_cast<double>(n_add_s_ok) / n;
+    }
+    const std::vector<ErrorSample> samples =
+        ErrorSamples(matched.timestamps_s, matched.estimate, matched.truth, camera_T_truth_frame);
+    report["vs_distance_mm"] = BinsJson(BinErrors(samples, ErrorVariable::kDistance, o->n_bins));
+    report["vs_angular_speed_rad_s"] = BinsJson(BinErrors(samples, ErrorVariable::kAngularSpeed, o->n_bins));
+    if (!o->plots.empty()) {
+      WriteErrorPlots(samples, o->n_bins, o->plots);
+      std::printf("wrote the error plots into %s\n", o->plots.c_str());
     }
     if (!o->json.empty()) WriteFileAtomically(o->json, report.dump(2) + "\n", FileSync::kToDisk);
   });

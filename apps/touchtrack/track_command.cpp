@@ -18,6 +18,7 @@
 #include "touchtrack/commands.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/atomic_file.h"
+#include "touchtrack/io/frame_prefetcher.h"
 #include "touchtrack/io/sequence.h"
 #include "touchtrack/io/trajectory.h"
 #include "touchtrack/model_argument.h"
@@ -129,10 +130,15 @@ void Run(const Options& o) {
   auto last_progress = start;
 
   const std::size_t n_frames = reader->size();
+  // Read before the prefetcher owns the reader.
+  const std::vector<GroundTruthPose> truth = o.init == "truth" && n_frames > 0 ? reader->ObjectGroundTruth(0)
+                                                                               : std::vector<GroundTruthPose>{};
+  FramePrefetcher frames(*reader);  // decodes the next frames on a background thread
   for (std::size_t position = 0; position < n_frames; ++position) {
-    const RgbdFrame frame = reader->ReadFrame(position);
+    const std::optional<RgbdFrame> next = frames.Next();
+    if (!next) break;
+    const RgbdFrame& frame = *next;
     if (position == 0 && o.init == "truth") {
-      const std::vector<GroundTruthPose> truth = reader->ObjectGroundTruth(0);
       for (std::size_t i = 0; i < objects.size(); ++i) {
         const int obj_id = TrailingNumber(models[i].name, static_cast<int>(i) + 1);
         const auto found = std::find_if(truth.begin(), truth.end(), [obj_id](const GroundTruthPose& t) { return t.obj_id == obj_id; });

@@ -72,6 +72,39 @@ TEST_F(EvalCliTest, AKnownOffsetIsReportedInTheCameraFrame) {
   EXPECT_NE(Read(out).find("accuracy Eq. 4.1"), std::string::npos);
 }
 
+TEST_F(EvalCliTest, ErrorAgainstDistanceAndAngularSpeedAsJsonAndSvg) {
+  const fs::path out = dir_ / "plots.txt";
+  ASSERT_EQ(RunCommand("eval --estimate '" + (dir_ / "estimate.txt").string() + "' --truth '" +
+                           (dir_ / "data" / "test" / "000001").string() + "' --bins 4 --plots '" + (dir_ / "plots").string() +
+                           "' --json '" + (dir_ / "curves.json").string() + "'",
+                       out),
+            0)
+      << Read(out);
+  const nlohmann::json report = nlohmann::json::parse(Read(dir_ / "curves.json"));
+  for (const char* curve : {"vs_distance_mm", "vs_angular_speed_rad_s"}) {
+    ASSERT_EQ(report[curve].size(), 4U) << curve;
+    std::size_t n = 0;
+    for (const nlohmann::json& bin : report[curve]) {
+      n += bin["n"].get<std::size_t>();
+      if (bin["n"].get<int>() > 0) {
+        EXPECT_NEAR(bin["mean_abs"][0].get<double>(), 5.0, 0.01) << curve;  // the 5 mm offset along x
+      }
+      EXPECT_LE(bin["low"].get<double>(), bin["high"].get<double>());
+    }
+    EXPECT_EQ(n, report["n_matched"].get<std::size_t>()) << curve;
+  }
+  // The mug 0.6-1.2 m away: the distance bins span that.
+  EXPECT_GT(report["vs_distance_mm"][0]["low"].get<double>(), 500.0);
+  EXPECT_LT(report["vs_distance_mm"][3]["high"].get<double>(), 1400.0);
+  for (const char* name : {"position_error_vs_distance.svg", "position_error_vs_angular_speed.svg",
+                           "rotation_error_vs_distance.svg", "rotation_error_vs_angular_speed.svg"}) {
+    const std::string svg = Read(dir_ / "plots" / name);
+    EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0U) << name;
+    EXPECT_NE(svg.find("</svg>"), std::string::npos) << name;
+    EXPECT_NE(svg.find("<circle"), std::string::npos) << name;
+  }
+}
+
 TEST_F(EvalCliTest, CalibrationPairsCompareInTheMotionCapturesFrame) {
   const fs::path out = dir_ / "mocap.txt";
   ASSERT_EQ(RunCommand("eval --estimate '" + (dir_ / "estimate.txt").string() + "' --truth '" +
