@@ -5,7 +5,7 @@ find_package(benchmark REQUIRED)
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 list(FILTER BENCH_SOURCES EXCLUDE REGEX "/peer_[^/]*$")
 add_executable(touchtrack_bench ${BENCH_SOURCES} bench_scenes.cpp)
-target_link_libraries(touchtrack_bench PRIVATE touchtrack::detect touchtrack::eval touchtrack::io touchtrack::scene touchtrack::sim touchtrack::core benchmark::benchmark_main)
+target_link_libraries(touchtrack_bench PRIVATE touchtrack::track touchtrack::detect touchtrack::eval touchtrack::io touchtrack::scene touchtrack::sim touchtrack::core benchmark::benchmark_main)
 target_compile_definitions(touchtrack_bench PRIVATE TOUCHTRACK_SHARED_DATA_DIR="${TOUCHTRACK_SHARED_DATA_DIR}")
 touchtrack_configure_target(touchtrack_bench)
 
