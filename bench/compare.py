@@ -22,6 +22,12 @@ import sys
 PAIRS = {
     "BM_UnprojectNoNormals": ["BM_PeerOpenCvDepthTo3d"],
     "BM_Unproject": ["BM_PeerOpenCvDepthTo3dAndNormals"],
+    # touchtrack_peer_bench (-DTOUCHTRACK_PEERS=ON), times per-scene medians: run it with
+    # --benchmark_repetitions=2 or more (this script reads median aggregates); a single run
+    # prints the same ratio as each peer's time_ratio counter.
+    **{f"BM_PeerDetectOurs_{o}/iterations:1/manual_time": [f"BM_PeerDetect{p}_{o}/iterations:1/manual_time"
+                                                           for p in ("Ppf", "Open3dFpfh", "PclObjRec")]
+       for o in ("Mug", "Duck")},
 }
 
 
