@@ -1,10 +1,10 @@
 #include "touchtrack/object_options.h"
 
+#include <cctype>
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -81,9 +81,13 @@ PreparedModel PrepareModel(const ModelArgument& model, const PrepareParams& para
 }
 
 int TrailingNumber(const std::string& name, int fallback) {
-  static const std::regex kNumber(R"((?:^|_)(\d{1,9})$)");
-  std::smatch match;
-  return std::regex_search(name, match, kNumber) ? std::stoi(match[1].str()) : fallback;
+  // The digits at the end, after '_' or alone: "obj_000005" → 5, "000001" → 1. (By hand:
+  // std::regex trips GCC 12's -Wmaybe-uninitialized under the sanitizers.)
+  std::size_t start = name.size();
+  while (start > 0 && std::isdigit(static_cast<unsigned char>(name[start - 1])) != 0) --start;
+  const std::size_t n_digits = name.size() - start;
+  if (n_digits == 0 || n_digits > 9 || (start > 0 && name[start - 1] != '_')) return fallback;
+  return std::stoi(name.substr(start));
 }
 
 std::string BopResultLine(int scene_id, std::int64_t im_id, int obj_id, float score, const Pose& camera_T_model,
