@@ -673,7 +673,10 @@ TEST(ModelLoaderTest, SavedPlyLoadsBackEqual) {
 
 class ModelLoaderErrorTest : public ::testing::Test {
  protected:
-  std::filesystem::path dir_ = ScratchDir("model_errors");
+  // One folder per test: ctest runs the tests in parallel processes, and a shared one was
+  // emptied under a neighbour's feet.
+  std::filesystem::path dir_ =
+      ScratchDir(std::string("model_errors-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   std::string ErrorFor(const std::string& name, const std::string& bytes) { return ErrorOf(WriteFile(dir_ / name, bytes)); }
   std::string P(const std::string& name) const { return (dir_ / name).string(); }
 };

@@ -11,8 +11,13 @@
 namespace touchtrack {
 namespace {
 
+// This test's own folder (ctest runs the tests in parallel processes), emptied on each call.
+std::filesystem::path Scratch() {
+  return testing::ScratchDir(std::string("trajectory-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+}
+
 std::filesystem::path WriteText(const std::string& name, const std::string& text) {
-  const std::filesystem::path file = testing::ScratchDir("trajectory") / name;
+  const std::filesystem::path file = Scratch() / name;
   std::ofstream(file) << text;
   return file;
 }
@@ -38,7 +43,7 @@ TEST(TrajectoryTest, TumRoundTripKeepsPosesAndTimes) {
     twist << 0.1F * f, -0.2F, 1.5F, 0.3F, -0.1F * f, 0.05F;
     poses.push_back(TumPose::FromPose(1305031102.175304 + i / 30.0, ExpSE3(twist)));
   }
-  const std::filesystem::path file = testing::ScratchDir("trajectory") / "out.txt";
+  const std::filesystem::path file = Scratch() / "out.txt";
   WriteTumTrajectory(file, poses, "a test\nsecond line");
   const std::vector<TumPose> read = ReadTumTrajectory(file);
   ASSERT_EQ(read.size(), poses.size());
@@ -75,16 +80,16 @@ TEST(TrajectoryTest, BadTumLinesNameTheFileAndLine) {
   EXPECT_NE(ErrorOf(WriteText("zero.txt", "1 0 0 0 0 0 0 0\n")).find("zero length"), std::string::npos);
   EXPECT_NE(ErrorOf(WriteText("order.txt", "2 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n")).find("line 2: timestamp 1 is not after"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(testing::ScratchDir("trajectory") / "missing.txt").find("cannot open"), std::string::npos);
+  EXPECT_NE(ErrorOf(Scratch() / "missing.txt").find("cannot open"), std::string::npos);
   std::vector<TumPose> backwards(2);
   backwards[0].timestamp_s = 1.0;
-  EXPECT_THROW(WriteTumTrajectory(testing::ScratchDir("trajectory") / "w.txt", backwards, ""), Error);
+  EXPECT_THROW(WriteTumTrajectory(Scratch() / "w.txt", backwards, ""), Error);
 }
 
 TEST(TrajectoryTest, PointPairsRoundTripAndBadLines) {
   const std::vector<PointPair> pairs = {{{-400.796, 29.09, -1722}, {-398.8401, 836.1707, 119.7003}},
                                         {{1, 2, 3}, {4, 5, 6}}};
-  const std::filesystem::path file = testing::ScratchDir("trajectory") / "pairs.tsv";
+  const std::filesystem::path file = Scratch() / "pairs.tsv";
   WritePointPairs(file, pairs, "camera mocap");
   const std::vector<PointPair> read = ReadPointPairs(file);
   ASSERT_EQ(read.size(), 2U);
