@@ -112,55 +112,25 @@ BENCHMARK(BM_DetectFrame_Duck)->Unit(benchmark::kMillisecond)->Iterations(1);
 // diameter), and 50 of each without it (a false detection: any instance above acceptance).
 void BM_DetectStudy(benchmark::State& state) {
   const Objects& objects = SharedObjects();
-  constexpr std::uint64_t kScenesWith = 100;    // per object
-  constexpr std::uint64_t kScenesWithout = 50;  // per object
-  int n_success[2] = {0, 0};
-  int n_mug_add = 0;  // the mug judged by ADD too (the rotation about its axis right)
-  int n_false[2] = {0, 0};
-  std::vector<double> times_with_ms;
-  std::vector<double> times_without_ms;
+  testing::DetectStudyOutcome mug, duck;
   for (auto _ : state) {
-    for (const int which : {0, 1}) {  // 0 mug, 1 duck
-      const bool mug = which == 0;
-      const Mesh& object = mug ? objects.mug : objects.duck;
-      const Mesh& other = mug ? objects.duck : objects.mug;
-      const PreparedModel& model = mug ? objects.mug_model : objects.duck_model;
-      testing::DetectSceneMaker maker(object, other, mug);
-      Detector detector(model, DetectParams{});
-      const float limit_m = 0.1F * model.diameter_m;
-      for (std::uint64_t seed = 1000; seed < 1000 + kScenesWith; ++seed) {
-        const testing::DetectScene scene = maker.Make(seed, {});
-        const DetectResult result = detector.Detect(scene.frame);
-        times_with_ms.push_back(result.timings.total_s * 1e3);
-        if (!result.valid) continue;
-        const Pose& estimate = result.instances.front().camera_T_model;
-        const float add = testing::AddError(object.vertices, estimate, scene.camera_T_model);
-        const float error = mug ? testing::AddSError(object.vertices, estimate, scene.camera_T_model) : add;
-        n_success[which] += static_cast<int>(error < limit_m);
-        n_mug_add += static_cast<int>(mug && add < limit_m);
-      }
-      testing::DetectSceneOptions empty;
-      empty.with_object = false;
-      for (std::uint64_t seed = 2000; seed < 2000 + kScenesWithout; ++seed) {
-        const testing::DetectScene scene = maker.Make(seed, empty);
-        const DetectResult result = detector.Detect(scene.frame);
-        times_without_ms.push_back(result.timings.total_s * 1e3);
-        n_false[which] += static_cast<int>(result.valid);
-      }
-    }
+    mug = testing::RunDetectStudy(objects.mug, objects.duck, true, objects.mug_model, 1000, 100, 50);
+    duck = testing::RunDetectStudy(objects.duck, objects.mug, false, objects.duck_model, 1000, 100, 50);
   }
-  const auto with = static_cast<double>(kScenesWith);
-  const auto without = static_cast<double>(kScenesWithout);
-  state.counters["success_all"] = (n_success[0] + n_success[1]) / (2.0 * with);
-  state.counters["success_mug"] = n_success[0] / with;
-  state.counters["success_duck"] = n_success[1] / with;
-  state.counters["mug_by_add"] = n_mug_add / with;
-  state.counters["false_all"] = (n_false[0] + n_false[1]) / (2.0 * without);
-  state.counters["false_mug"] = n_false[0] / without;
-  state.counters["false_duck"] = n_false[1] / without;
-  state.counters["median_with_ms"] = Median(times_with_ms);
-  state.counters["p90_with_ms"] = Percentile90(times_with_ms);
-  state.counters["median_without_ms"] = Median(times_without_ms);
+  std::vector<double> with = mug.times_with_ms;
+  with.insert(with.end(), duck.times_with_ms.begin(), duck.times_with_ms.end());
+  std::vector<double> without = mug.times_without_ms;
+  without.insert(without.end(), duck.times_without_ms.begin(), duck.times_without_ms.end());
+  state.counters["success_all"] = static_cast<double>(mug.n_success + duck.n_success) / (mug.n_with + duck.n_with);
+  state.counters["success_mug"] = static_cast<double>(mug.n_success) / mug.n_with;
+  state.counters["success_duck"] = static_cast<double>(duck.n_success) / duck.n_with;
+  state.counters["mug_by_add"] = static_cast<double>(mug.n_success_add) / mug.n_with;
+  state.counters["false_all"] = static_cast<double>(mug.n_false + duck.n_false) / (mug.n_without + duck.n_without);
+  state.counters["false_mug"] = static_cast<double>(mug.n_false) / mug.n_without;
+  state.counters["false_duck"] = static_cast<double>(duck.n_false) / duck.n_without;
+  state.counters["median_with_ms"] = Median(with);
+  state.counters["p90_with_ms"] = Percentile90(with);
+  state.counters["median_without_ms"] = Median(without);
 }
 BENCHMARK(BM_DetectStudy)->Unit(benchmark::kSecond)->Iterations(1);
 

@@ -11,6 +11,7 @@
 #include <deque>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -19,6 +20,8 @@
 #include "touchtrack/core/pose.h"
 #include "touchtrack/core/rgbd_frame.h"
 #include "touchtrack/core/split_mix.h"
+#include "touchtrack/detect/detector.h"
+#include "touchtrack/detect/object_model.h"
 #include "touchtrack/eval/tracking_error.h"
 #include "touchtrack/scene/ground_plane.h"
 #include "touchtrack/sim/frame_simulator.h"
@@ -218,6 +221,64 @@ inline float AddSError(const std::vector<Eigen::Vector3f>& points_model, const P
   std::vector<Eigen::Vector3d> points;
   for (const Eigen::Vector3f& p : points_model) points.push_back(p.cast<double>());
   return static_cast<float>(ModelDistance(std::move(points)).AddS(estimate.cast<double>(), truth.cast<double>()));
+}
+
+// The detection study (issue 4): `n_with` scenes of the object (seeds first_seed …) and
+// `n_without` without it (seeds first_seed + 1000 …). Success: the best instance within 10 %
+// of the diameter by ADD-S (`symmetric`, the mug) or ADD; a false detection: any accepted
+// instance in a scene without the object.
+struct DetectStudyOutcome {
+  int n_with = 0;
+  int n_success = 0;
+  int n_success_add = 0;      // by ADD, whatever `symmetric` says (the mug's turn about its axis right too)
+  int n_without = 0;
+  int n_false = 0;
+  std::vector<double> times_with_ms;
+  std::vector<double> times_without_ms;
+  std::string failures;       // one line per failed scene
+};
+
+inline DetectStudyOutcome RunDetectStudy(const Mesh& object, const Mesh& other, bool symmetric, const PreparedModel& model,
+                                         std::uint64_t first_seed, int n_with, int n_without) {
+  DetectSceneMaker maker(object, other, symmetric);
+  Detector detector(model, DetectParams{});
+  const float limit_m = 0.1F * model.diameter_m;
+  DetectStudyOutcome outcome;
+  for (int i = 0; i < n_with; ++i) {
+    const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(i);
+    const DetectScene scene = maker.Make(seed, {});
+    const DetectResult result = detector.Detect(scene.frame);
+    ++outcome.n_with;
+    outcome.times_with_ms.push_back(result.timings.total_s * 1e3);
+    float error = -1.0F;
+    if (result.valid) {
+      const Pose& estimate = result.instances.front().camera_T_model;
+      const float add = AddError(object.vertices, estimate, scene.camera_T_model);
+      error = symmetric ? AddSError(object.vertices, estimate, scene.camera_T_model) : add;
+      outcome.n_success_add += add < limit_m ? 1 : 0;
+      if (error < limit_m) {
+        ++outcome.n_success;
+        continue;
+      }
+    }
+    outcome.failures += "seed " + std::to_string(seed) + " at " + std::to_string(scene.distance_m) + " m, " +
+                        std::to_string(scene.occlusion) + " hidden: " +
+                        (result.valid ? "error " + std::to_string(error) + " m" : result.reason) + "\n";
+  }
+  DetectSceneOptions empty;
+  empty.with_object = false;
+  for (int i = 0; i < n_without; ++i) {
+    const std::uint64_t seed = first_seed + 1000 + static_cast<std::uint64_t>(i);
+    const DetectResult result = detector.Detect(maker.Make(seed, empty).frame);
+    ++outcome.n_without;
+    outcome.times_without_ms.push_back(result.timings.total_s * 1e3);
+    if (result.valid) {
+      ++outcome.n_false;
+      outcome.failures += "seed " + std::to_string(seed) + " without the object: score " +
+                          std::to_string(result.instances.front().score) + "\n";
+    }
+  }
+  return outcome;
 }
 
 }  // namespace touchtrack::testing
