@@ -21,12 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::CommandRun;
 
-std::string Quoted(const fs::path& path) {
-  std::string quoted = "'";  // appended, not a + chain: GCC 12 warns falsely (-Wrestrict) on those
-  quoted += path.string();
-  quoted += "'";
-  return quoted;
-}
+using testing::Quoted;
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;

@@ -25,6 +25,14 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// A path in single quotes for the shell.
+inline std::string Quoted(const std::filesystem::path& path) {
+  std::string quoted = "'";  // appended, not a + chain: GCC 12 warns falsely (-Wrestrict) on those
+  quoted += path.string();
+  quoted += "'";
+  return quoted;
+}
+
 // Runs touchtrack with `arguments` (already shell-quoted where needed); its output goes
 // through files in `dir`.
 inline CommandRun RunTouchtrack(const std::string& arguments, const std::filesystem::path& dir) {

@@ -20,12 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::CommandRun;
 
-std::string Quoted(const fs::path& path) {
-  std::string quoted = "'";  // appended, not a + chain: GCC 12 warns falsely (-Wrestrict) on those
-  quoted += path.string();
-  quoted += "'";
-  return quoted;
-}
+using testing::Quoted;
 
 std::vector<nlohmann::json> JsonLines(const fs::path& file) {
   std::vector<nlohmann::json> records;

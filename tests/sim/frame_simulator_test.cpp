@@ -3,6 +3,7 @@
 // on analytic views: noise σ and disparity steps against the model, the IR shadow's side,
 // determinism.
 #include "touchtrack/sim/frame_simulator.h"
+#include "touchtrack/sim/primitives.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,18 +28,11 @@ GroundPlane PlaneThrough(const Eigen::Vector3f& n_camera, float z_m) {
   return plane;
 }
 
-// A closed box mesh from min to max (12 triangles).
-Mesh BoxMesh(const Eigen::Vector3f& min, const Eigen::Vector3f& max) {
-  Mesh mesh;
-  for (int i = 0; i < 8; ++i) {
-    mesh.vertices.emplace_back((i & 1) != 0 ? max.x() : min.x(), (i & 2) != 0 ? max.y() : min.y(),
-                               (i & 4) != 0 ? max.z() : min.z());
-  }
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    mesh.faces.emplace_back(q[0], q[1], q[2]);
-    mesh.faces.emplace_back(q[0], q[2], q[3]);
-  }
+// A closed box from min to max (sim's MakeBox, moved there), in `color`.
+Mesh BoxMesh(const Eigen::Vector3f& min, const Eigen::Vector3f& max, Rgb8 color = Rgb8{128, 128, 128}) {
+  Mesh mesh = MakeBox(max - min, color);
+  const Eigen::Vector3f offset(0.5F * (min.x() + max.x()), 0.5F * (min.y() + max.y()), min.z());
+  for (Eigen::Vector3f& v : mesh.vertices) v += offset;
   return mesh;
 }
 
@@ -172,7 +166,7 @@ TEST(FrameSimulatorTest, IrShadowOfABoxFallsOnTheWallAwayFromTheProjector) {
 // A scene with everything the sensor reacts to: a box (edges for bleeding and shadows), a
 // floor seen at grazing angles far away, a wall.
 struct NoisyScene {
-  Mesh box = BoxMesh(Eigen::Vector3f(-0.2F, -0.1F, 1.2F), Eigen::Vector3f(0.1F, 0.25F, 1.5F));
+  Mesh box = BoxMesh(Eigen::Vector3f(-0.2F, -0.1F, 1.2F), Eigen::Vector3f(0.1F, 0.25F, 1.5F), Rgb8{40, 60, 150});
   std::vector<SceneObject> objects{SceneObject{&box, Pose::Identity(), Rgb8{40, 60, 150}, 1}};
   std::vector<GroundPlane> planes{PlaneThrough(Eigen::Vector3f(0.0F, 0.0F, -1.0F), 2.5F),
                                   [] {
