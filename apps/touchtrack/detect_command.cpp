@@ -47,20 +47,15 @@ struct Options {
 };
 
 nlohmann::json InstanceJson(const DetectInstance& instance, OutputFrame space) {
-  const OutputPose pose = CameraPoseToOutput(instance.camera_T_model, space);
-  nlohmann::json rotation = nlohmann::json::array();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) rotation.push_back(pose.rotation(r, c));
-  }
-  return {{"translation_mm", {pose.translation_mm.x(), pose.translation_mm.y(), pose.translation_mm.z()}},
-          {"rotation", rotation},
-          {"score", instance.score},
-          {"support", instance.support},
-          {"penalty", instance.penalty},
-          {"contour_penalty", instance.contour_penalty},
-          {"unexplained", instance.unexplained},
-          {"n_visible", instance.n_visible},
-          {"icp_rms_mm", 1000.0F * instance.icp_rms_m}};
+  nlohmann::json entry = PoseJson(instance.camera_T_model, space);
+  entry.update(nlohmann::json{{"score", instance.score},
+                              {"support", instance.support},
+                              {"penalty", instance.penalty},
+                              {"contour_penalty", instance.contour_penalty},
+                              {"unexplained", instance.unexplained},
+                              {"n_visible", instance.n_visible},
+                              {"icp_rms_mm", 1000.0F * instance.icp_rms_m}});
+  return entry;
 }
 
 void PrintResult(std::int64_t frame_id, const std::string& model, const DetectResult& result, OutputFrame space) {

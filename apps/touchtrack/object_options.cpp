@@ -90,6 +90,16 @@ int TrailingNumber(const std::string& name, int fallback) {
   return std::stoi(name.substr(start));
 }
 
+nlohmann::json PoseJson(const Pose& camera_T_model, OutputFrame space) {
+  const OutputPose pose = CameraPoseToOutput(camera_T_model, space);
+  nlohmann::json rotation = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) rotation.push_back(pose.rotation(r, c));
+  }
+  return {{"translation_mm", {pose.translation_mm.x(), pose.translation_mm.y(), pose.translation_mm.z()}},
+          {"rotation", rotation}};
+}
+
 std::string BopResultLine(int scene_id, std::int64_t im_id, int obj_id, float score, const Pose& camera_T_model,
                           double time_s) {
   const OutputPose pose = CameraPoseToOutput(camera_T_model, OutputFrame::kOpenCv);

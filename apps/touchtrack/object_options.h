@@ -7,11 +7,13 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <Eigen/Core>
 
 #include "touchtrack/core/pose.h"
 #include "touchtrack/detect/object_model.h"
 #include "touchtrack/model_argument.h"
+#include "touchtrack/scene/output_space.h"
 
 namespace touchtrack::app {
 
@@ -44,5 +46,8 @@ void AddCacheOptions(CLI::App& command, CacheOptions& options);
 inline constexpr const char* kBopResultsHeader = "scene_id,im_id,obj_id,score,R,t,time\n";
 [[nodiscard]] std::string BopResultLine(int scene_id, std::int64_t im_id, int obj_id, float score,
                                         const Pose& camera_T_model, double time_s);
+
+// A pose in `space` as JSON: translation_mm (x, y, z) and rotation (output_R_model, row-major).
+[[nodiscard]] nlohmann::json PoseJson(const Pose& camera_T_model, OutputFrame space);
 
 }  // namespace touchtrack::app

@@ -51,16 +51,6 @@ std::filesystem::path PerObjectPath(const std::filesystem::path& path, const std
   return path.parent_path() / (path.stem().string() + "." + name + path.extension().string());
 }
 
-nlohmann::json PoseJson(const Pose& camera_T_model, OutputFrame space) {
-  const OutputPose pose = CameraPoseToOutput(camera_T_model, space);
-  nlohmann::json rotation = nlohmann::json::array();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) rotation.push_back(pose.rotation(r, c));
-  }
-  return {{"translation_mm", {pose.translation_mm.x(), pose.translation_mm.y(), pose.translation_mm.z()}},
-          {"rotation", rotation}};
-}
-
 // One JSON line: the frame, then per object its state and (when valid) pose and quality.
 nlohmann::json FrameResultJson(const FrameResult& result, OutputFrame space) {
   nlohmann::json objects = nlohmann::json::array();

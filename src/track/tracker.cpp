@@ -58,9 +58,9 @@ TrackResult ObjectTracker::FollowFrom(const RgbdFrame& frame, const Pose& predic
   // The template: what the view nearest the camera's direction sees of the model.
   const Eigen::Vector3f camera_model = predicted.inverse().translation();
   const std::size_t view = model_->NearestView(camera_model - model_->center_model);
-  const std::vector<std::uint32_t> subset(model_->view_points.begin() + model_->view_start[view],
-                                          model_->view_points.begin() + model_->view_start[view + 1]);
-  const IcpTemplate model{&model_->points_model, &model_->normals_model, &subset};
+  template_subset_.assign(model_->view_points.begin() + model_->view_start[view],
+                          model_->view_points.begin() + model_->view_start[view + 1]);
+  const IcpTemplate model{&model_->points_model, &model_->normals_model, &template_subset_};
   const IcpScene scene{&frame.depth, frame.depth_unit_m, frame.intrinsics};
   const IcpResult icp = RunIcp(model, scene, predicted, icp_);
 

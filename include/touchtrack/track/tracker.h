@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "touchtrack/core/params.h"
 #include "touchtrack/core/pose.h"
@@ -138,6 +139,7 @@ class ObjectTracker final : public Tracker {
   int frames_lost_ = 0;
   int frames_since_detect_ = 0;
   int frames_since_recheck_ = 0;
+  std::vector<std::uint32_t> template_subset_;  // the view's samples, reused from frame to frame
   bool ambiguous_ = false;
 };
 
