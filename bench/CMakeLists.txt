@@ -9,6 +9,16 @@ target_link_libraries(touchtrack_bench PRIVATE touchtrack::track touchtrack::det
 target_compile_definitions(touchtrack_bench PRIVATE TOUCHTRACK_SHARED_DATA_DIR="${TOUCHTRACK_SHARED_DATA_DIR}")
 touchtrack_configure_target(touchtrack_bench)
 
+# The soak run (pipeline_soak.cpp): frames through the whole loop, resident memory, threads
+# and files watched; CTest runs it over 10,000 frames (label soak).
+add_executable(touchtrack_soak pipeline_soak.cpp)
+target_link_libraries(touchtrack_soak PRIVATE touchtrack::pipeline touchtrack::sim touchtrack::core)
+touchtrack_configure_target(touchtrack_soak)
+if(TOUCHTRACK_BUILD_TESTS)
+  add_test(NAME pipeline_soak_10k COMMAND touchtrack_soak --frames 10000)
+  set_tests_properties(pipeline_soak_10k PROPERTIES LABELS "soak;study" TIMEOUT 900)
+endif()
+
 # OpenCV contrib's rgbd module (libopencv-contrib-dev): depthTo3d and RgbdNormals.
 find_package(OpenCV QUIET COMPONENTS rgbd)
 if(OpenCV_rgbd_FOUND OR TARGET opencv_rgbd)

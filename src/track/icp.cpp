@@ -163,6 +163,16 @@ std::optional<Vector6f> Step(const Normals6& normals) {
   return delta.cast<float>();
 }
 
+// The result's statistics from one linearisation.
+void SetStatistics(const Normals6& normals, IcpResult& result) {
+  result.n_candidates = normals.n_candidates;
+  result.n_correspondences = normals.n_pairs;
+  result.n_occluded = normals.n_occluded;
+  result.n_inliers = normals.n_inliers;
+  result.hessian = normals.h.cast<float>();
+  result.rms_residual_m = normals.n_pairs > 0 ? static_cast<float>(std::sqrt(normals.sum_sq / normals.n_pairs)) : 0.0F;
+}
+
 }  // namespace
 
 IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& camera_T_model_initial,
@@ -206,13 +216,7 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
   for (int iteration = 0; iteration < params.max_iterations; ++iteration) {
     const Normals6 normals = Linearise(model, scene, result.camera_T_model, params);
     result.n_iterations = iteration + 1;
-    result.n_candidates = normals.n_candidates;
-    result.n_correspondences = normals.n_pairs;
-    result.n_occluded = normals.n_occluded;
-    result.n_inliers = normals.n_inliers;
-    result.hessian = normals.h.cast<float>();
-    result.rms_residual_m =
-        normals.n_pairs > 0 ? static_cast<float>(std::sqrt(normals.sum_sq / normals.n_pairs)) : 0.0F;
+    SetStatistics(normals, result);
     if (normals.n_pairs < params.min_correspondences) {
       result.converged = false;
       return result;
@@ -223,15 +227,7 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
     if (delta->head<3>().norm() < params.stop_translation_m && delta->tail<3>().norm() < params.stop_rotation_rad) {
       result.converged = true;
       // The statistics describe the final pose: one more linearisation is cheap.
-      const Normals6 final_normals = Linearise(model, scene, result.camera_T_model, params);
-      result.n_candidates = final_normals.n_candidates;
-      result.n_correspondences = final_normals.n_pairs;
-      result.n_occluded = final_normals.n_occluded;
-      result.n_inliers = final_normals.n_inliers;
-      result.hessian = final_normals.h.cast<float>();
-      result.rms_residual_m = final_normals.n_pairs > 0
-                                  ? static_cast<float>(std::sqrt(final_normals.sum_sq / final_normals.n_pairs))
-                                  : 0.0F;
+      SetStatistics(Linearise(model, scene, result.camera_T_model, params), result);
       return result;
     }
   }

@@ -154,7 +154,9 @@ TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Pl
     frames_since_detect_ = due ? 0 : frames_since_detect_ + 1;
     const std::optional<DetectInstance> found = due ? Find(frame, ground_camera) : std::nullopt;
     if (found) {
-      // The detector's pose, confirmed by a tracking step on this frame.
+      // The detector's pose, confirmed by a tracking step on this frame. Unconfirmed, it is
+      // not where the object was last seen: the next search near it stays where it was.
+      const Pose last_seen = last_camera_T_model_;
       last_camera_T_model_ = found->camera_T_model;
       has_velocity_ = false;
       result = Follow(frame);
@@ -163,6 +165,8 @@ TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Pl
       if (result.valid) {
         state_ = TrackState::kTracking;
         frames_lost_ = 0;
+      } else {
+        last_camera_T_model_ = last_seen;
       }
     } else {
       result = TrackResult{};
