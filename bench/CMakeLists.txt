@@ -46,19 +46,22 @@ if(TOUCHTRACK_PEERS)
   # PCL's io module looks for VTK (optional), whose Debian config then needs MPI's CMake
   # files (not installed without recommends): recognition needs neither.
   set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
-  find_package(PCL 1.10 QUIET COMPONENTS common recognition)
+  find_package(PCL 1.10 QUIET COMPONENTS common recognition registration)
   if(NOT PCL_FOUND)
-    message(FATAL_ERROR "TOUCHTRACK_PEERS: PCL's recognition module not found; apt-get install libpcl-dev")
+    message(FATAL_ERROR "TOUCHTRACK_PEERS: PCL's recognition or registration module not found; apt-get install libpcl-dev")
   endif()
-  file(GLOB PEER_DETECT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/peer_detect_*_bench.cpp)
+  # Peer ICPs (issue 5): PCL's and Open3D's ICP beside our RunIcp on the same tracking frames,
+  # crops and templates (peer_track_*_bench.cpp).
+  file(GLOB PEER_DETECT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/peer_detect_*_bench.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/peer_track_*_bench.cpp)
   add_executable(touchtrack_peer_bench ${PEER_DETECT_SOURCES})
   target_include_directories(touchtrack_peer_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-  target_link_libraries(touchtrack_peer_bench PRIVATE touchtrack::detect touchtrack::eval touchtrack::scene touchtrack::sim
+  target_link_libraries(touchtrack_peer_bench PRIVATE touchtrack::track touchtrack::detect touchtrack::eval touchtrack::scene touchtrack::sim
                         touchtrack::core benchmark::benchmark_main opencv_surface_matching opencv_core Open3D::Open3D
                         ${PCL_LIBRARIES})
   touchtrack_configure_target(touchtrack_peer_bench)
   # GCC 12 reports Eigen's umeyama, as PCL's headers instantiate it, out of bounds (a false
   # positive inside system headers that -isystem does not silence).
-  set_source_files_properties(peer_detect_pcl_orr_bench.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+  set_source_files_properties(peer_detect_pcl_orr_bench.cpp peer_track_pcl_bench.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
   message(STATUS "bench: touchtrack_peer_bench with OpenCV ${OpenCV_VERSION}, Open3D ${Open3D_VERSION}, PCL ${PCL_VERSION}")
 endif()
