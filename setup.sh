@@ -19,6 +19,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libnanoflann-dev libopencv-dev libassimp-dev nlohmann-json3-dev libcli11-dev
   zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
+  liblo-dev liblo-tools libopenni2-dev libfreenect-dev
 )
 
 missing=()

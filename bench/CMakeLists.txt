@@ -8,6 +8,7 @@ add_executable(touchtrack_bench ${BENCH_SOURCES} bench_scenes.cpp)
 target_link_libraries(touchtrack_bench PRIVATE touchtrack::track touchtrack::detect touchtrack::eval touchtrack::io touchtrack::scene touchtrack::sim touchtrack::core benchmark::benchmark_main)
 target_compile_definitions(touchtrack_bench PRIVATE TOUCHTRACK_SHARED_DATA_DIR="${TOUCHTRACK_SHARED_DATA_DIR}")
 touchtrack_configure_target(touchtrack_bench)
+target_link_libraries(touchtrack_bench PRIVATE touchtrack::touch touchtrack::output)  # touch_bench.cpp, event_latency_bench.cpp
 
 # The soak run (pipeline_soak.cpp): frames through the whole loop, resident memory, threads
 # and files watched; CTest runs it over 10,000 frames (label soak).

@@ -25,7 +25,16 @@ void AddDetectCommand(CLI::App& app);
 // `touchtrack track --model M --input SRC`: poses, states and quality per frame (JSON lines).
 void AddTrackCommand(CLI::App& app);
 
+// `touchtrack record --input URI -o DIR`: a live source recorded as a BOP scene folder.
+void AddRecordCommand(CLI::App& app);
+
 // `touchtrack demo`: the mug on the thesis' track, simulated, tracked and scored.
 void AddDemoCommand(CLI::App& app);
+
+// `touchtrack zones --model M --zones Z [--preview out.png]`: a zone file on a model, counted and drawn.
+void AddZonesCommand(CLI::App& app);
+
+// `touchtrack eval-touch --events E --truth T`: touch detection against touch ground truth (thesis chapter 5).
+void AddEvalTouchCommand(CLI::App& app);
 
 }  // namespace touchtrack::app

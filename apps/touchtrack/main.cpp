@@ -20,7 +20,10 @@ int main(int argc, char** argv) {
   touchtrack::app::AddDemoCommand(app);
   touchtrack::app::AddDetectCommand(app);
   touchtrack::app::AddTrackCommand(app);
+  touchtrack::app::AddRecordCommand(app);
   touchtrack::app::AddEvalCommand(app);
+  touchtrack::app::AddZonesCommand(app);
+  touchtrack::app::AddEvalTouchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -2,6 +2,7 @@
 // built-in procedural models at their default sizes) or a model file (PLY, STL, OBJ).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "touchtrack/core/mesh.h"
@@ -11,6 +12,7 @@ namespace touchtrack::app {
 struct ModelArgument {
   Mesh mesh;         // model frame, metres
   std::string name;  // "mug", "duck" or the file's stem, for messages and cache files
+  std::optional<Rgb8> color;  // the object's solid colour where known (the built-in ones: their simulated colour)
 };
 
 // Throws Error (naming the file and what is wrong) for a file that cannot be loaded.

@@ -21,6 +21,10 @@
 #include "touchtrack/sim/static_scene.h"
 #include "touchtrack/sim/stress_scenarios.h"
 #include "touchtrack/sim/touch_study.h"
+#include "touchtrack/interpret/gestures.h"
+#include "touchtrack/output/event_output.h"
+#include "touchtrack/touch/touch.h"
+#include "touchtrack/touch/touch_events.h"
 #include "touchtrack/track/icp.h"
 #include "touchtrack/track/thesis_tracker.h"
 #include "touchtrack/track/tracker.h"
@@ -44,6 +48,11 @@ std::vector<ParamInfo> AllParams() {
   append(DescribeParams<IcpParams>());
   append(DescribeParams<TrackerParams>());
   append(DescribeParams<ThesisTrackerParams>());
+  append(DescribeParams<TouchParams>());
+  append(DescribeParams<ThesisTouchParams>());
+  append(DescribeParams<TouchEventParams>());
+  append(DescribeParams<GestureParams>());
+  append(DescribeParams<OscParams>());
   append(DescribeParams<MugParams>());
   append(DescribeParams<DuckParams>());
   append(DescribeParams<HandParams>());

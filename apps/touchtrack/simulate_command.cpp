@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -15,133 +14,20 @@
 #include "touchtrack/commands.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/image_file.h"
-#include "touchtrack/io/model_loader.h"
-#include "touchtrack/param_settings.h"
 #include "touchtrack/preview.h"
+#include "touchtrack/scenarios.h"
 #include "touchtrack/sim/scenario.h"
-#include "touchtrack/sim/procedural_duck.h"
-#include "touchtrack/sim/procedural_mug.h"
-#include "touchtrack/sim/static_scene.h"
-#include "touchtrack/sim/stress_scenarios.h"
-#include "touchtrack/sim/touch_study.h"
-#include "touchtrack/sim/track_study.h"
 
 namespace touchtrack::app {
 namespace {
 
-// A recording is never overwritten: the output folder must be new or empty.
-void RequireNewOrEmptyFolder(const std::filesystem::path& folder) {
-  if (!std::filesystem::exists(folder)) return;
-  if (!std::filesystem::is_directory(folder)) throw FileError(folder, "exists and is not a folder; expected a new folder");
-  if (!std::filesystem::is_empty(folder)) {
-    throw FileError(folder, "exists and is not empty; expected a new or empty folder (nothing is overwritten)");
-  }
-}
-
-ScenarioModel LoadObject(const std::string& object, int obj_id) {
-  if (object == "mug") return {obj_id, "mug", MakeMug()};
-  if (object == "duck") return {obj_id, "duck", MakeDuck()};
-  const std::filesystem::path path(object);
-  if (!std::filesystem::exists(path)) {
-    throw Error("--object: '" + object + "' is neither a built-in object (mug, duck) nor an existing model file");
-  }
-  return {obj_id, path.stem().string(), LoadModel(path).mesh};
-}
-
-// The scenario's objects, obj_id 1, 2, … in the order given; `defaults` when none is given.
-std::vector<ScenarioModel> LoadObjects(const std::vector<std::string>& objects, const std::vector<std::string>& defaults) {
-  std::vector<ScenarioModel> models;
-  for (const std::string& object : objects.empty() ? defaults : objects) {
-    models.push_back(LoadObject(object, static_cast<int>(models.size()) + 1));
-  }
-  return models;
-}
-
-struct SimulateOptions {
+struct SimulateOptions : ScenarioOptions {
   std::string scenario;
   std::string output;
-  std::vector<std::string> objects;
   bool ideal = false;
   std::optional<std::uint64_t> seed;
-  std::vector<std::string> settings;
   std::string preview;
 };
-
-// One entry per scenario: its name, a line of help, and how to build it from the options
-// (its own parameter stage and the renderer's and sensor's take --set).
-struct ScenarioEntry {
-  std::string_view name;
-  std::string_view help;
-  std::function<std::unique_ptr<Scenario>(const SimulateOptions&, RenderParams&, KinectSensorParams&)> build;
-};
-
-std::string_view StressHelp(StressKind kind) {
-  switch (kind) {
-    case StressKind::kFastMotion: return "the object slides fast, spins, is lifted and tilted";
-    case StressKind::kHandOcclusion: return "a hand sweeps down between the camera and the object";
-    case StressKind::kLeaveView: return "the object slides out of the view and comes back turned";
-    case StressKind::kClutter: return "boxes and another object stand around the object";
-    case StressKind::kLighting: return "the light circles the scene and the sensor's gain drifts";
-  }
-  return "";
-}
-
-std::vector<ScenarioEntry> MakeScenarios() {
-  std::vector<ScenarioEntry> scenarios = {
-      {"static", "one object still on a table",
-       [](const SimulateOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
-         StaticSceneParams params;
-         ApplyStageSettings(o.settings, "--set", params, render, sensor);
-         std::vector<ScenarioModel> models = LoadObjects(o.objects, {"mug"});
-         if (models.size() != 1) throw Error("simulate static: takes one --object, not " + std::to_string(models.size()));
-         return MakeStaticScenario(std::move(models.front()), params);
-       }},
-      {"track-study", "the thesis' chapter 4: objects on a toy train around an oval track, motion-capture truth",
-       [](const SimulateOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
-         TrackStudyParams params;
-         ApplyStageSettings(o.settings, "--set", params, render, sensor);
-         return std::make_unique<TrackStudyScenario>(LoadObjects(o.objects, {"mug", "duck"}), params);
-       }},
-      {"touch-study", "the thesis' chapter 5: a mug with 1, 2, 4, 6 zones, 16 participants touching each zone 10 times",
-       [](const SimulateOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
-         if (!o.objects.empty()) throw Error("simulate touch-study: uses the built-in mug (its zones are on it); no --object");
-         TouchStudyParams params;
-         MugParams mug;
-         HandParams hand;
-         ApplyStageSettings(o.settings, "--set", params, mug, hand, render, sensor);
-         return MakeTouchStudyScenario(params, mug, hand);
-       }},
-  };
-  for (const StressKind kind : AllStressKinds()) {
-    scenarios.push_back({StressScenarioName(kind), StressHelp(kind),
-                         [kind](const SimulateOptions& o, RenderParams& render,
-                                KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
-                           StressParams params;
-                           ApplyStageSettings(o.settings, "--set", params, render, sensor);
-                           std::vector<ScenarioModel> models = LoadObjects(o.objects, {"mug"});
-                           if (models.size() != 1) {
-                             throw Error("simulate " + std::string(StressScenarioName(kind)) + ": takes one --object, not " +
-                                         std::to_string(models.size()));
-                           }
-                           return MakeStressScenario(kind, std::move(models.front()), params);
-                         }});
-  }
-  return scenarios;
-}
-
-const std::vector<ScenarioEntry>& Scenarios() {
-  static const std::vector<ScenarioEntry> scenarios = MakeScenarios();
-  return scenarios;
-}
-
-std::string ScenarioNames() {
-  std::string names;
-  for (const ScenarioEntry& entry : Scenarios()) {
-    if (!names.empty()) names += ", ";
-    names += entry.name;
-  }
-  return names;
-}
 
 }  // namespace
 
@@ -166,11 +52,7 @@ void AddSimulateCommand(CLI::App& app) {
   simulate->add_option("--preview", options->preview,
                        "a PNG contact sheet of the first scene's first, middle and last frames (colour | false-colour depth)");
   simulate->callback([options] {
-    const auto entry = std::find_if(Scenarios().begin(), Scenarios().end(),
-                                    [&](const ScenarioEntry& e) { return e.name == options->scenario; });
-    if (entry == Scenarios().end()) {
-      throw Error("simulate: '" + options->scenario + "' is not a scenario; expected one of " + ScenarioNames());
-    }
+    const ScenarioEntry* entry = &FindScenario(options->scenario, "simulate");
     const std::filesystem::path output(options->output);
     RequireNewOrEmptyFolder(output);
 

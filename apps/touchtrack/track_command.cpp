@@ -1,6 +1,9 @@
-// `touchtrack track --model M [--model M2 …] --input SRC [--plane …] [--out FILE] [--tum FILE]
-// [--bop-csv FILE]`: follows the objects through a recorded sequence (pipeline/pipeline.h):
-// per frame and object the pose, state and quality as JSON lines.
+// `touchtrack track --model M [--model M2 …] --input SRC [--plane …] [--zones Z …] [--out FILE]
+// [--tum FILE] [--bop-csv FILE] [--events FILE] [--osc HOST:PORT] [--actions MAP]`: follows the
+// objects through a recorded sequence (pipeline/pipeline.h): per frame and object the pose,
+// state and quality, and on objects given zones the touch and its events, as JSON lines;
+// the gestures (with their actions) as JSON lines and OSC (output/event_output.h). Ctrl-C
+// stops it with every output complete up to the last frame.
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,17 +18,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include "touchtrack/color_option.h"
 #include "touchtrack/commands.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/atomic_file.h"
 #include "touchtrack/io/frame_prefetcher.h"
 #include "touchtrack/io/sequence.h"
 #include "touchtrack/io/trajectory.h"
+#include "touchtrack/io/zone_file.h"
+#include "touchtrack/output/event_output.h"
 #include "touchtrack/model_argument.h"
 #include "touchtrack/object_options.h"
 #include "touchtrack/param_settings.h"
 #include "touchtrack/pipeline/pipeline.h"
 #include "touchtrack/scene/output_space.h"
+#include "touchtrack/stop_signal.h"
 
 namespace touchtrack::app {
 namespace {
@@ -40,6 +47,12 @@ struct Options {
   std::string space = "thesis";
   std::string init = "detect";
   std::string tracker = "default";
+  std::vector<std::string> zones;  // one per --model, in order
+  std::vector<std::string> colors;  // likewise
+  std::string touch = "default";
+  std::string events;   // gestures as JSON lines ("-": standard output)
+  std::string osc;      // HOST:PORT
+  std::string actions;  // action map
   std::optional<int> scene_id;
   CacheOptions cache;
   std::vector<std::string> settings;
@@ -51,9 +64,61 @@ std::filesystem::path PerObjectPath(const std::filesystem::path& path, const std
   return path.parent_path() / (path.stem().string() + "." + name + path.extension().string());
 }
 
-// One JSON line: the frame, then per object its state and (when valid) pose and quality.
-nlohmann::json FrameResultJson(const FrameResult& result, OutputFrame space) {
+// A model-frame point as [x, y, z] mm, and the same point in the output space.
+nlohmann::json ModelMm(const Eigen::Vector3f& p_model_m) {
+  return {1000.0F * p_model_m.x(), 1000.0F * p_model_m.y(), 1000.0F * p_model_m.z()};
+}
+nlohmann::json OutputMm(const Pose& camera_T_model, const Eigen::Vector3f& p_model_m, OutputFrame space) {
+  const Eigen::Vector3f p = CameraToOutputMm(camera_T_model * p_model_m, space);
+  return {p.x(), p.y(), p.z()};
+}
+
+// The object's touch this frame (docs/formats.md).
+nlohmann::json TouchJson(const TouchResult& touch, const ZoneSet& zones, const TrackResult& track, OutputFrame space) {
+  const Zone* zone = zones.Find(touch.zone_id);
+  nlohmann::json entry = {{"touching", touch.touching},
+                          {"contact", touch.contact},
+                          {"finger_found", touch.finger_found},
+                          {"zone_id", touch.zone_id},
+                          {"zone", zone != nullptr ? nlohmann::json(zone->name) : nlohmann::json(nullptr)},
+                          {"contact_model_mm", nullptr},
+                          {"contact_mm", nullptr}};
+  if (touch.contact_model_m && track.valid) {
+    entry["contact_model_mm"] = ModelMm(*touch.contact_model_m);
+    entry["contact_mm"] = OutputMm(track.camera_T_model, *touch.contact_model_m, space);
+  }
+  if (touch.finger_found) {
+    entry["gap_mm"] = 1000.0F * touch.gap_m;
+    const Eigen::Vector3f tip = CameraToOutputMm(touch.fingertip_camera_m, space);
+    entry["fingertip_mm"] = {tip.x(), tip.y(), tip.z()};
+  }
+  if (!touch.valid && !touch.problem.empty()) entry["reason"] = touch.problem;
+  entry["time_ms"] = 1000.0 * touch.time_s;
+  return entry;
+}
+
+// The touch events of one object, appended to `events`.
+void AppendTouchEvents(const ObjectTrack& object, const ZoneSet& zones, const Pose& camera_T_model, OutputFrame space,
+                       nlohmann::json& events) {
+  for (const TouchEvent& event : object.touch_events) {
+    const Zone* zone = zones.Find(event.zone_id);
+    events.push_back({{"type", TouchEventTypeName(event.type)},
+                      {"object", object.id},
+                      {"zone_id", event.zone_id},
+                      {"zone", zone != nullptr ? nlohmann::json(zone->name) : nlohmann::json(nullptr)},
+                      {"contact_model_mm", ModelMm(event.contact_model_m)},
+                      {"contact_mm", OutputMm(camera_T_model, event.contact_model_m, space)},
+                      {"timestamp_s", event.timestamp_s},
+                      {"duration_s", event.duration_s}});
+  }
+}
+
+// One JSON line: the frame, then per object its state and (when valid) pose and quality,
+// its touch when it has zones, and the frame's touch events.
+nlohmann::json FrameResultJson(const FrameResult& result, const std::vector<ZoneSet>& zones,
+                               const std::vector<Pose>& last_camera_T_model, OutputFrame space) {
   nlohmann::json objects = nlohmann::json::array();
+  nlohmann::json events = nlohmann::json::array();
   for (const ObjectTrack& object : result.objects) {
     const TrackResult& t = object.track;
     nlohmann::json entry = {{"id", object.id},
@@ -68,14 +133,21 @@ nlohmann::json FrameResultJson(const FrameResult& result, OutputFrame space) {
       entry["n_occluded"] = t.n_occluded;
     }
     entry["time_ms"] = 1000.0 * t.time_s;
+    const auto index = static_cast<std::size_t>(object.id - 1);
+    if (object.touch) entry["touch"] = TouchJson(*object.touch, zones[index], t, space);
+    // A touch_up after the object was lost: its contact where the object was last seen.
+    AppendTouchEvents(object, zones[index], last_camera_T_model[index], space, events);
     objects.push_back(std::move(entry));
   }
   return {{"frame", result.frame_index},
           {"timestamp_s", result.timestamp_s},
           {"space", OutputFrameName(space)},
           {"objects", std::move(objects)},
+          {"events", std::move(events)},
           {"timings_ms", {{"ground_plane", 1000.0 * result.timings.ground_plane_s},
                           {"track", 1000.0 * result.timings.track_s},
+                          {"touch", 1000.0 * result.timings.touch_s},
+                          {"interpret", 1000.0 * result.timings.interpret_s},
                           {"total", 1000.0 * result.timings.total_s}}}};
 }
 
@@ -83,9 +155,17 @@ void Run(const Options& o) {
   PipelineParams params;
   PrepareParams prepare;
   PlaneFromPixelsParams pixel_params;
+  OscParams osc_params;
   ApplyStageSettings(o.settings, "--set", params.tracker, params.icp, params.thesis, params.detect, params.ground, prepare,
-                     pixel_params);
+                     pixel_params, params.touch, params.touch_thesis, params.touch_events, params.gestures, osc_params);
   params.tracker_kind = ParseTrackerKind(o.tracker, "--tracker");
+  params.touch_kind = ParseTouchKind(o.touch, "--touch");
+  for (const auto& [flag, values] : {std::pair{"--zones", &o.zones}, std::pair{"--color", &o.colors}}) {
+    if (values->size() > o.models.size()) {
+      throw Error(std::string(flag) + ": given " + std::to_string(values->size()) + " times for " +
+                  std::to_string(o.models.size()) + " models; expected at most once per --model, in the same order");
+    }
+  }
   const PlaneChoice plane = ParsePlane(o.plane);
   params.fit_ground_plane = plane.kind == PlaneChoice::Kind::kAuto;
   const OutputFrame space = ParseOutputFrame(o.space, "--space");
@@ -94,6 +174,11 @@ void Run(const Options& o) {
   }
 
   const std::unique_ptr<SequenceReader> reader = OpenSequence(o.input);
+  std::ofstream json_file;
+  if (!o.out.empty()) {
+    json_file.open(o.out, std::ios::binary | std::ios::trunc);
+    if (!json_file) throw FileError(o.out, "cannot be written");
+  }
   std::vector<ModelArgument> models;
   std::vector<PreparedModel> prepared;
   prepared.reserve(o.models.size());  // the pipeline points into it
@@ -102,14 +187,40 @@ void Run(const Options& o) {
     models.push_back(LoadModelArgument(name));
     prepared.push_back(PrepareModel(models.back(), prepare, o.cache));
   }
-  for (std::size_t i = 0; i < models.size(); ++i) objects.push_back({&prepared[i], models[i].name});
-  Pipeline pipeline(objects, params);
-
-  std::ofstream json_file;
-  if (!o.out.empty()) {
-    json_file.open(o.out, std::ios::binary | std::ios::trunc);
-    if (!json_file) throw FileError(o.out, "cannot be written");
+  std::vector<ZoneSet> zones(models.size());
+  for (std::size_t i = 0; i < o.zones.size(); ++i) zones[i] = LoadZones(o.zones[i], models[i].mesh);
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const std::optional<Rgb8> color = i < o.colors.size() ? ParseColor(o.colors[i], "--color") : models[i].color;
+    if (i < o.zones.size() && params.touch_kind == TouchKind::kThesis && !color) {
+      throw Error("--touch thesis: the thesis segments the hand by the object's solid colour; give " + models[i].name +
+                  "'s with --color R,G,B");
+    }
+    objects.push_back({&prepared[i], models[i].name, &models[i].mesh, i < o.zones.size() ? &zones[i] : nullptr, color});
   }
+  Pipeline pipeline(objects, params);
+  std::vector<Pose> last_camera_T_model(objects.size(), Pose::Identity());
+  std::vector<const ZoneSet*> object_zones;
+  for (const PipelineObject& object : objects) object_zones.push_back(object.zones);
+  const ActionMap actions = o.actions.empty() ? ActionMap() : ActionMap::Read(o.actions);
+  std::optional<EventLog> event_log;
+  if (!o.events.empty()) event_log.emplace(o.events, space);
+  std::optional<OscOutput> osc;
+  if (!o.osc.empty()) osc.emplace(o.osc, osc_params, space);
+  const auto emit = [&](const FrameResult& result, const CameraIntrinsics& intrinsics) {
+    const std::vector<NamedGesture> gestures = NameGestures(result, object_zones, actions, last_camera_T_model);
+    if (event_log) event_log->Write(result.frame_index, result.timestamp_s, gestures);
+    if (osc) osc->Send(result, intrinsics, gestures);
+  };
+  const auto write_line = [&](const std::string& line) {
+    if (json_file.is_open()) {
+      json_file << line;
+      json_file.flush();
+      if (!json_file) throw FileError(o.out, "could not be written (disk full?)");
+    } else {
+      std::fputs(line.c_str(), stdout);
+    }
+  };
+
   const int scene_id = o.scene_id.value_or(TrailingNumber(reader->info().path.filename().string(), 0));
   std::string csv = kBopResultsHeader;
   std::vector<std::vector<TumPose>> trajectories(objects.size());
@@ -123,8 +234,13 @@ void Run(const Options& o) {
   // Read before the prefetcher owns the reader.
   const std::vector<GroundTruthPose> truth = o.init == "truth" && n_frames > 0 ? reader->ObjectGroundTruth(0)
                                                                                : std::vector<GroundTruthPose>{};
+  double last_timestamp_s = 0.0;
+  std::int64_t last_frame_index = 0;
+  CameraIntrinsics last_intrinsics;
+  std::size_t n_done = 0;
+  const StopSignal stop;
   FramePrefetcher frames(*reader);  // decodes the next frames on a background thread
-  for (std::size_t position = 0; position < n_frames; ++position) {
+  for (std::size_t position = 0; position < n_frames && !stop.requested(); ++position) {
     const std::optional<RgbdFrame> next = frames.Next();
     if (!next) break;
     const RgbdFrame& frame = *next;
@@ -143,14 +259,15 @@ void Run(const Options& o) {
     }
     const FrameResult result = pipeline.Process(frame);
     frame_ms.push_back(1000.0 * result.timings.total_s);
-    const std::string line = FrameResultJson(result, space).dump() + "\n";
-    if (json_file.is_open()) {
-      json_file << line;
-      json_file.flush();
-      if (!json_file) throw FileError(o.out, "could not be written (disk full?)");
-    } else {
-      std::fputs(line.c_str(), stdout);
+    for (const ObjectTrack& object : result.objects) {
+      if (object.track.valid) last_camera_T_model[static_cast<std::size_t>(object.id - 1)] = object.track.camera_T_model;
     }
+    write_line(FrameResultJson(result, zones, last_camera_T_model, space).dump() + "\n");
+    emit(result, frame.intrinsics);
+    last_timestamp_s = frame.timestamp_s;
+    last_frame_index = frame.frame_index;
+    last_intrinsics = frame.intrinsics;
+    ++n_done;
     for (std::size_t i = 0; i < result.objects.size(); ++i) {
       const TrackResult& track = result.objects[i].track;
       n_tracking[i] += track.state == TrackState::kTracking ? 1U : 0U;
@@ -170,6 +287,23 @@ void Run(const Options& o) {
   }
   if (progress) std::fputc('\n', stderr);
   if (n_frames == 0) throw FileError(o.input, "has no frames");
+  if (stop.requested()) std::fprintf(stderr, "touchtrack: stopped after %zu of %zu frames; the outputs hold them all\n", n_done, n_frames);
+  // Touches still held when the sequence ends get their touch_up, in a line of their own.
+  const std::vector<ObjectTrack> finished = pipeline.FinishTouches(last_timestamp_s);
+  if (!finished.empty()) {
+    nlohmann::json events = nlohmann::json::array();
+    for (const ObjectTrack& object : finished) {
+      const auto index = static_cast<std::size_t>(object.id - 1);
+      AppendTouchEvents(object, zones[index], last_camera_T_model[index], space, events);
+    }
+    write_line(nlohmann::json{{"end_of_sequence", true}, {"timestamp_s", last_timestamp_s}, {"events", std::move(events)}}
+                   .dump() + "\n");
+    FrameResult end;
+    end.frame_index = last_frame_index;
+    end.timestamp_s = last_timestamp_s;
+    end.objects = finished;
+    emit(end, last_intrinsics);
+  }
 
   if (!o.tum.empty()) {
     for (std::size_t i = 0; i < objects.size(); ++i) {
@@ -180,12 +314,13 @@ void Run(const Options& o) {
   if (!o.bop_csv.empty()) WriteFileAtomically(o.bop_csv, csv, FileSync::kToDisk);
   std::sort(frame_ms.begin(), frame_ms.end());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::fprintf(stderr, "tracked %zu frames in %.1f s (%.1f fps with reading; median %.1f ms a frame)", n_frames, seconds,
-               static_cast<double>(n_frames) / std::max(seconds, 1e-9), frame_ms[frame_ms.size() / 2]);
+  std::fprintf(stderr, "tracked %zu frames in %.1f s (%.1f fps with reading; median %.1f ms a frame)", n_done, seconds,
+               static_cast<double>(n_done) / std::max(seconds, 1e-9), frame_ms.empty() ? 0.0 : frame_ms[frame_ms.size() / 2]);
   for (std::size_t i = 0; i < objects.size(); ++i) {
     std::fprintf(stderr, "%s %s tracking in %zu", i == 0 ? ";" : ",", objects[i].name.c_str(), n_tracking[i]);
   }
-  std::fprintf(stderr, " of %zu frames\n", n_frames);
+  std::fprintf(stderr, " of %zu frames\n", n_done);
+  if (osc && osc->n_send_errors() > 0) std::fprintf(stderr, "touchtrack: --osc: %zu messages could not be sent\n", osc->n_send_errors());
 }
 
 }  // namespace
@@ -203,13 +338,25 @@ void AddTrackCommand(CLI::App& app) {
   track->add_option("--space", o->space, "output space of the JSON poses: thesis or opencv")->default_str("thesis");
   track->add_option("--tracker", o->tracker, "default (ours) or thesis (the thesis' crop and point-to-point ICP)")
       ->default_str("default");
+  track->add_option("--zones", o->zones,
+                    "touch zones (a zone file) of the --model in the same position: touches on it are detected and "
+                    "reported as events");
+  track->add_option("--color", o->colors,
+                    "the solid colour (R,G,B or #rrggbb) of the --model in the same position, for --touch thesis "
+                    "(built-in models have theirs)");
+  track->add_option("--touch", o->touch, "touch detection with --zones: default (ours) or thesis (colour, hull, fingertip)")
+      ->default_str("default");
+  track->add_option("--events", o->events,
+                    "write the gestures (rotate, tilt, flip, lift, move, point, touch) as JSON lines to this file (-: standard output)");
+  track->add_option("--osc", o->osc, "send TUIO 2.0 bundles, poses, gestures and actions as OSC to HOST:PORT (UDP)");
+  track->add_option("--actions", o->actions, "an action map (JSON): which gesture on which object is which named action");
   track->add_option("--init", o->init, "detect (find the objects) or truth (start from the first frame's ground truth)")
       ->default_str("detect");
   track->add_option("--scene-id", o->scene_id, "scene_id in --bop-csv (default: the scene folder's number, else 0)");
   AddCacheOptions(*track, o->cache);
   track->add_option("--set", o->settings,
-                    "a parameter, stage.name=value, of track.tracker, track.icp, track.thesis, detect, scene.ground_plane, detect.prepare "
-                    "or scene.plane_from_pixels (see touchtrack params track)");
+                    "a parameter, stage.name=value, of track.tracker, track.icp, track.thesis, detect, scene.ground_plane, detect.prepare, "
+                    "scene.plane_from_pixels, touch, touch.thesis, touch.events, interpret or output.osc (see touchtrack params)");
   track->callback([o] { Run(*o); });
 }
 

@@ -94,6 +94,18 @@ std::optional<std::string> Problem(const CylinderSectorZone& sector) {
   return std::nullopt;
 }
 
+std::optional<std::string> Problem(const VertexSetZone& set) {
+  if (!std::isfinite(set.max_distance_m) || set.max_distance_m < 0.0F) {
+    return "max_distance_m " + Text(set.max_distance_m) + " is not a length; expected a finite number ≥ 0";
+  }
+  for (std::size_t i = 0; i < set.points_model_m.size(); ++i) {
+    if (!set.points_model_m[i].allFinite()) {
+      return "points_model_m[" + std::to_string(i) + "] is not finite; expected finite numbers";
+    }
+  }
+  return std::nullopt;
+}
+
 bool Inside(const BoxZone& box, const Eigen::Vector3f& p) {
   return (p.array() >= box.min_m.array()).all() && (p.array() <= box.max_m.array()).all();
 }
@@ -111,6 +123,14 @@ bool Inside(const CylinderSectorZone& sector, const Eigen::Vector3f& p) {
   float offset = std::fmod(sector.AngleOf(p) - sector.angle_min_rad, kTwoPi);
   if (offset < 0.0F) offset += kTwoPi;
   return offset <= sector.angle_max_rad - sector.angle_min_rad;
+}
+
+bool Inside(const VertexSetZone& set, const Eigen::Vector3f& p) {
+  const float max_sq = set.max_distance_m * set.max_distance_m;
+  for (const Eigen::Vector3f& q : set.points_model_m) {
+    if ((q - p).squaredNorm() <= max_sq) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -141,6 +161,7 @@ const char* ShapeName(const ZoneShape& shape) {
     const char* operator()(const BoxZone&) const { return "box"; }
     const char* operator()(const SphereZone&) const { return "sphere"; }
     const char* operator()(const CylinderSectorZone&) const { return "cylinder_sector"; }
+    const char* operator()(const VertexSetZone&) const { return "vertex_set"; }
   };
   return std::visit(Namer{}, shape);
 }

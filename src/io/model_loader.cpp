@@ -109,6 +109,7 @@ void DropUnreferencedVertices(Mesh& mesh, std::vector<std::string>& warnings) {
   keep(mesh.vertices);
   keep(mesh.normals);
   keep(mesh.colors);
+  keep(mesh.labels);
   for (Eigen::Vector3i& face : mesh.faces) {
     for (int k = 0; k < 3; ++k) face[k] = new_index[static_cast<std::size_t>(face[k])];
   }

@@ -55,7 +55,7 @@ std::optional<PlyScalar> ParseScalarType(std::string_view name) {
 enum class PlyFormat { kAscii, kBinaryLittleEndian, kBinaryBigEndian };
 
 // What a property means to us; everything else is read and dropped.
-enum class PropertyRole { kIgnore, kX, kY, kZ, kNx, kNy, kNz, kRed, kGreen, kBlue, kFaceIndices };
+enum class PropertyRole { kIgnore, kX, kY, kZ, kNx, kNy, kNz, kRed, kGreen, kBlue, kLabel, kFaceIndices };
 
 struct PlyProperty {
   std::string name;
@@ -126,6 +126,7 @@ PropertyRole VertexRole(std::string_view name) {
   if (name == "red" || name == "diffuse_red" || name == "r") return PropertyRole::kRed;
   if (name == "green" || name == "diffuse_green" || name == "g") return PropertyRole::kGreen;
   if (name == "blue" || name == "diffuse_blue" || name == "b") return PropertyRole::kBlue;
+  if (name == "zone" || name == "label") return PropertyRole::kLabel;
   return PropertyRole::kIgnore;
 }
 
@@ -414,6 +415,14 @@ std::uint8_t ColorByte(double value, PlyScalar type) {
   return static_cast<std::uint8_t>(std::lround(std::min(scaled, 255.0)));
 }
 
+// A `zone`/`label` property as an integer (rounded, NaN as 0, clamped to int32).
+std::int32_t LabelValue(double value) {
+  if (!(value == value)) return 0;
+  const double clamped = std::clamp(value, static_cast<double>(std::numeric_limits<std::int32_t>::min()),
+                                    static_cast<double>(std::numeric_limits<std::int32_t>::max()));
+  return static_cast<std::int32_t>(std::lround(clamped));
+}
+
 }  // namespace
 
 ModelFileContents ReadPly(const std::filesystem::path& path, std::string_view bytes) {
@@ -440,6 +449,7 @@ ModelFileContents ReadPly(const std::filesystem::path& path, std::string_view by
   const bool has_colors = has_role(*vertex_element, PropertyRole::kRed) &&
                           has_role(*vertex_element, PropertyRole::kGreen) &&
                           has_role(*vertex_element, PropertyRole::kBlue);
+  const bool has_labels = has_role(*vertex_element, PropertyRole::kLabel);
   if (!has_normals && (has_role(*vertex_element, PropertyRole::kNx) || has_role(*vertex_element, PropertyRole::kNy) ||
                        has_role(*vertex_element, PropertyRole::kNz))) {
     out.warnings.push_back("the vertices have only some of nx, ny, nz; their normals were ignored");
@@ -465,12 +475,14 @@ ModelFileContents ReadPly(const std::filesystem::path& path, std::string_view by
       mesh.vertices.reserve(n_reserve);
       if (has_normals) mesh.normals.reserve(n_reserve);
       if (has_colors) mesh.colors.reserve(n_reserve);
+      if (has_labels) mesh.labels.reserve(n_reserve);
     }
     if (is_face) triangles.reserve(n_reserve);
     for (std::uint64_t item = 0; item < element.count; ++item) {
       Eigen::Vector3f position = Eigen::Vector3f::Zero();
       Eigen::Vector3f normal = Eigen::Vector3f::Zero();
       Rgb8 color;
+      std::int32_t label = 0;
       for (const PlyProperty& property : element.properties) {
         const auto truncated = [&] {
           return FileError(path, "body ends after " + std::to_string(item) + " of " + std::to_string(element.count) +
@@ -490,6 +502,7 @@ ModelFileContents ReadPly(const std::filesystem::path& path, std::string_view by
             case PropertyRole::kRed: color.r = ColorByte(value, property.type); break;
             case PropertyRole::kGreen: color.g = ColorByte(value, property.type); break;
             case PropertyRole::kBlue: color.b = ColorByte(value, property.type); break;
+            case PropertyRole::kLabel: label = LabelValue(value); break;
             case PropertyRole::kIgnore:
             case PropertyRole::kFaceIndices: break;
           }
@@ -529,6 +542,7 @@ ModelFileContents ReadPly(const std::filesystem::path& path, std::string_view by
       mesh.vertices.push_back(position);
       if (has_normals) mesh.normals.push_back(normal);
       if (has_colors) mesh.colors.push_back(color);
+      if (has_labels) mesh.labels.push_back(label);
     }
   }
   if (const std::optional<std::string> leftover = body.Leftover()) out.warnings.push_back(*leftover);

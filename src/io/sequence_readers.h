@@ -21,4 +21,8 @@ namespace touchtrack::sequence_detail {
 // ("<file>: invalid JSON: the file is empty" for an empty file).
 [[nodiscard]] nlohmann::json ReadJsonFile(const std::filesystem::path& file);
 
+// A camera.json: {"fx", "fy", "cx", "cy", "width", "height"} in pixels. Throws Error naming
+// the file and the field.
+[[nodiscard]] CameraIntrinsics ReadCameraJson(const std::filesystem::path& file);
+
 }  // namespace touchtrack::sequence_detail

@@ -1,5 +1,6 @@
 // touch_gt.json: a header (format, version, scene facts, zones, trials), then one frame per
-// line so the file stays readable and diffable however long the scene is.
+// line so the file stays readable and diffable however long the scene is. The zones' JSON
+// is the zone file's (io/zone_file.h).
 #include "touchtrack/io/touch_truth.h"
 
 #include <array>
@@ -18,6 +19,7 @@
 #include "io/image_codec.h"
 #include "io/sequence_readers.h"
 #include "touchtrack/core/error.h"
+#include "touchtrack/io/zone_file.h"
 
 namespace touchtrack {
 namespace {
@@ -45,35 +47,6 @@ double MillimetresForJson(float metres) {
 
 OrderedJson MillimetreArray(const Eigen::Vector3f& p_m) {
   return OrderedJson::array({MillimetresForJson(p_m.x()), MillimetresForJson(p_m.y()), MillimetresForJson(p_m.z())});
-}
-
-OrderedJson UnitArray(const Eigen::Vector3f& v) {
-  return OrderedJson::array({FloatForJson(v.x()), FloatForJson(v.y()), FloatForJson(v.z())});
-}
-
-OrderedJson ZoneJson(const Zone& zone) {
-  OrderedJson out;
-  out["id"] = zone.id;
-  out["name"] = zone.name;
-  out["shape"] = ShapeName(zone.shape);
-  if (const auto* box = std::get_if<BoxZone>(&zone.shape)) {
-    out["min_mm"] = MillimetreArray(box->min_m);
-    out["max_mm"] = MillimetreArray(box->max_m);
-  } else if (const auto* sphere = std::get_if<SphereZone>(&zone.shape)) {
-    out["centre_mm"] = MillimetreArray(sphere->centre_m);
-    out["radius_mm"] = MillimetresForJson(sphere->radius_m);
-  } else if (const auto* sector = std::get_if<CylinderSectorZone>(&zone.shape)) {
-    out["axis_point_mm"] = MillimetreArray(sector->axis_point_m);
-    out["axis_direction"] = UnitArray(sector->axis_direction);
-    out["reference_direction"] = UnitArray(sector->reference_direction);
-    out["angle_min_rad"] = FloatForJson(sector->angle_min_rad);
-    out["angle_max_rad"] = FloatForJson(sector->angle_max_rad);
-    out["height_min_mm"] = MillimetresForJson(sector->height_min_m);
-    out["height_max_mm"] = MillimetresForJson(sector->height_max_m);
-    out["radius_min_mm"] = MillimetresForJson(sector->radius_min_m);
-    out["radius_max_mm"] = MillimetresForJson(sector->radius_max_m);
-  }
-  return out;
 }
 
 OrderedJson TrialJson(const TouchTrial& trial) {
@@ -196,36 +169,6 @@ float Mm(const Fields& fields, const char* key) {
   return static_cast<float>(fields.Number(key, " (mm)") * kMetresPerMm);
 }
 
-Zone ReadZone(const fs::path& file, const json& value, const std::string& field) {
-  if (!value.is_object()) throw FieldError(file, field, "expected an object with id, name and shape");
-  const Fields f(file, value, field);
-  Zone zone;
-  zone.id = f.Int("id", 0, kMaxInt);
-  zone.name = f.String("name");
-  const std::string shape = f.String("shape");
-  if (shape == "box") {
-    zone.shape = BoxZone{f.Vector("min_mm", kMetresPerMm, " (mm)"), f.Vector("max_mm", kMetresPerMm, " (mm)")};
-  } else if (shape == "sphere") {
-    zone.shape = SphereZone{f.Vector("centre_mm", kMetresPerMm, " (mm)"), Mm(f, "radius_mm")};
-  } else if (shape == "cylinder_sector") {
-    CylinderSectorZone sector;
-    sector.axis_point_m = f.Vector("axis_point_mm", kMetresPerMm, " (mm)");
-    sector.axis_direction = f.Vector("axis_direction", 1.0, " (a unit vector)");
-    sector.reference_direction = f.Vector("reference_direction", 1.0, " (a unit vector)");
-    sector.angle_min_rad = static_cast<float>(f.Number("angle_min_rad", " (rad)"));
-    sector.angle_max_rad = static_cast<float>(f.Number("angle_max_rad", " (rad)"));
-    sector.height_min_m = Mm(f, "height_min_mm");
-    sector.height_max_m = Mm(f, "height_max_mm");
-    sector.radius_min_m = Mm(f, "radius_min_mm");
-    sector.radius_max_m = Mm(f, "radius_max_mm");
-    zone.shape = sector;
-  } else {
-    throw FieldError(file, f.Name("shape"), "'" + shape + "' is not a zone shape; expected box, sphere or cylinder_sector");
-  }
-  if (auto problem = ShapeProblem(zone.shape)) throw FieldError(file, field, *problem);
-  return zone;
-}
-
 void CheckZoneId(const fs::path& file, const ZoneSet& zones, const Fields& f, const char* key, int id) {
   if (id != kNoZone && zones.Find(id) == nullptr) {
     throw FieldError(file, f.Name(key), std::to_string(id) + " is not a zone of this file; expected -1 or a zone id");
@@ -247,20 +190,20 @@ void WriteTouchTruth(const fs::path& file, const TouchTruth& truth) {
   // The header's keys, one per line; zones and trials one per line; frames one per line.
   std::string text = "{\n";
   for (const auto& [key, value] : header.items()) text += "  \"" + key + "\": " + value.dump() + ",\n";
-  const auto add_list = [&text](const char* key, const auto& items, const auto& to_json, bool last) {
+  const auto add_list = [&text](const char* key, const auto& items, const auto& to_text, bool last) {
     text += "  \"";
     text += key;
     text += "\": [";
     for (std::size_t i = 0; i < items.size(); ++i) {
       text += i == 0 ? "\n    " : ",\n    ";
-      text += to_json(items[i]).dump();
+      text += to_text(items[i]);
     }
     text += items.empty() ? "]" : "\n  ]";
     text += last ? "\n" : ",\n";
   };
-  add_list("zones", truth.zones.zones(), ZoneJson, false);
-  add_list("trials", truth.trials, TrialJson, false);
-  add_list("frames", truth.frames, FrameJson, true);
+  add_list("zones", truth.zones.zones(), ZoneJsonText, false);
+  add_list("trials", truth.trials, [](const TouchTrial& trial) { return TrialJson(trial).dump(); }, false);
+  add_list("frames", truth.frames, [](const TouchTruthFrame& frame) { return FrameJson(frame).dump(); }, true);
   text += "}\n";
   WriteFileAtomically(file, text, FileSync::kToDisk);
 }
@@ -288,16 +231,7 @@ TouchTruth ReadTouchTruth(const fs::path& file) {
   truth.finger_radius_m = Mm(top, "finger_radius_mm");
   truth.hover_height_m = Mm(top, "hover_height_mm");
 
-  const json& zones_json = top.Array("zones");
-  std::vector<Zone> zones;
-  for (std::size_t i = 0; i < zones_json.size(); ++i) {
-    zones.push_back(ReadZone(file, zones_json[i], "zones[" + std::to_string(i) + "]"));
-  }
-  try {
-    truth.zones = ZoneSet(std::move(zones));
-  } catch (const Error& error) {
-    throw FieldError(file, "zones", error.what());
-  }
+  truth.zones = ParseShapeZones(file, top.Array("zones").dump(), "zones");
 
   const json& trials_json = top.Array("trials");
   for (std::size_t i = 0; i < trials_json.size(); ++i) {

@@ -83,33 +83,6 @@ std::vector<std::ptrdiff_t> Associate(const std::vector<ListEntry>& depth, const
   return rgb_for_depth;
 }
 
-CameraIntrinsics ReadCameraJson(const std::filesystem::path& file) {
-  const nlohmann::json root = ReadJsonFile(file);
-  if (!root.is_object()) throw FileError(file, "expected a JSON object {fx, fy, cx, cy, width, height}");
-  const auto number = [&](const char* key) {
-    const auto it = root.find(key);
-    if (it == root.end() || !it->is_number()) throw FieldError(file, key, "expected a number (pixels)");
-    return it->get<double>();
-  };
-  const auto size = [&](const char* key) {
-    const auto it = root.find(key);
-    if (it == root.end() || !it->is_number_integer() || it->get<std::int64_t>() <= 0 ||
-        it->get<std::int64_t>() > 1'000'000) {
-      throw FieldError(file, key, "expected a positive integer (pixels)");
-    }
-    return static_cast<int>(it->get<std::int64_t>());
-  };
-  CameraIntrinsics intrinsics;
-  intrinsics.fx_px = static_cast<float>(number("fx"));
-  intrinsics.fy_px = static_cast<float>(number("fy"));
-  intrinsics.cx_px = static_cast<float>(number("cx"));
-  intrinsics.cy_px = static_cast<float>(number("cy"));
-  intrinsics.width_px = size("width");
-  intrinsics.height_px = size("height");
-  if (const auto problem = intrinsics.Problem()) throw FileError(file, *problem);
-  return intrinsics;
-}
-
 class TumSequenceReader final : public SequenceReader {
  public:
   explicit TumSequenceReader(const std::filesystem::path& folder) {
@@ -242,6 +215,33 @@ class TumSequenceReader final : public SequenceReader {
 };
 
 }  // namespace
+
+CameraIntrinsics ReadCameraJson(const std::filesystem::path& file) {
+  const nlohmann::json root = ReadJsonFile(file);
+  if (!root.is_object()) throw FileError(file, "expected a JSON object {fx, fy, cx, cy, width, height}");
+  const auto number = [&](const char* key) {
+    const auto it = root.find(key);
+    if (it == root.end() || !it->is_number()) throw FieldError(file, key, "expected a number (pixels)");
+    return it->get<double>();
+  };
+  const auto size = [&](const char* key) {
+    const auto it = root.find(key);
+    if (it == root.end() || !it->is_number_integer() || it->get<std::int64_t>() <= 0 ||
+        it->get<std::int64_t>() > 1'000'000) {
+      throw FieldError(file, key, "expected a positive integer (pixels)");
+    }
+    return static_cast<int>(it->get<std::int64_t>());
+  };
+  CameraIntrinsics intrinsics;
+  intrinsics.fx_px = static_cast<float>(number("fx"));
+  intrinsics.fy_px = static_cast<float>(number("fy"));
+  intrinsics.cx_px = static_cast<float>(number("cx"));
+  intrinsics.cy_px = static_cast<float>(number("cy"));
+  intrinsics.width_px = size("width");
+  intrinsics.height_px = size("height");
+  if (const auto problem = intrinsics.Problem()) throw FileError(file, *problem);
+  return intrinsics;
+}
 
 std::unique_ptr<SequenceReader> OpenTumFolder(const std::filesystem::path& folder) {
   return std::make_unique<TumSequenceReader>(folder);

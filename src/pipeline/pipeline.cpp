@@ -36,6 +36,12 @@ Pipeline::Pipeline(std::vector<PipelineObject> objects, const PipelineParams& pa
     } else {
       trackers_.push_back(std::make_unique<ObjectTracker>(*object.model, params_.tracker, params_.icp, detect));
     }
+    interpreters_.emplace_back(params_.gestures, object.model->center_model);
+    touches_.emplace_back();
+    if (object.zones != nullptr) {
+      touches_.back() = ObjectTouch{MakeTouchDetector(params_.touch_kind, params_.touch, params_.touch_thesis),
+                                    TouchEventGenerator(params_.touch_events)};
+    }
   }
 }
 
@@ -44,6 +50,56 @@ void Pipeline::StartTracking(int id, const Pose& camera_T_model, double timestam
     throw Error("pipeline: no object of id " + std::to_string(id) + "; ids run from 1 to " + std::to_string(trackers_.size()));
   }
   trackers_[static_cast<std::size_t>(id - 1)]->Start(camera_T_model, timestamp_s);
+}
+
+std::vector<ObjectTrack> Pipeline::FinishTouches(double timestamp_s) {
+  std::vector<ObjectTrack> finished;
+  for (std::size_t i = 0; i < touches_.size(); ++i) {
+    if (!touches_[i]) continue;
+    std::vector<TouchEvent> events = touches_[i]->events.Finish(timestamp_s);
+    if (events.empty()) continue;
+    finished.push_back({static_cast<int>(i) + 1, objects_[i].name, TrackResult{}, std::nullopt, std::move(events), {}});
+    GestureInput input;
+    input.timestamp_s = timestamp_s;
+    input.touch_events = &finished.back().touch_events;
+    finished.back().gestures = interpreters_[i].Update(input);
+  }
+  return finished;
+}
+
+// Object i's gestures from its pose and touch events.
+void Pipeline::Interpret(const RgbdFrame& frame, std::size_t i, ObjectTrack& object) {
+  GestureInput input;
+  input.timestamp_s = frame.timestamp_s;
+  if (object.track.valid) input.camera_T_model = object.track.camera_T_model;
+  input.turn_ambiguous = object.track.ambiguous;
+  input.pose_jumped = object.track.detected || object.track.turned;
+  input.ground_camera = last_ground_camera_;
+  input.touch_events = &object.touch_events;
+  object.gestures = interpreters_[i].Update(input);
+}
+
+// The touch on object i at its tracked pose; while it is not tracked, no touch (a touch
+// under way ends).
+void Pipeline::DetectTouch(const RgbdFrame& frame, std::size_t i, ObjectTrack& object) {
+  ObjectTouch& touch = *touches_[i];
+  TouchResult result;
+  if (object.track.valid) {
+    TouchInput input;
+    input.frame = &frame;
+    input.model = objects_[i].model;
+    input.mesh = objects_[i].mesh;
+    input.camera_T_model = object.track.camera_T_model;
+    input.zones = objects_[i].zones;
+    input.object_color = objects_[i].color;
+    input.ground_camera = last_ground_camera_;
+    result = touch.detector->Update(input);
+  } else {
+    touch.detector->Reset();
+    result.problem = "the object is not tracked";
+  }
+  object.touch_events = touch.events.Update(result, frame.timestamp_s);
+  object.touch = std::move(result);
 }
 
 FrameResult Pipeline::Process(const RgbdFrame& frame) {
@@ -64,16 +120,25 @@ FrameResult Pipeline::Process(const RgbdFrame& frame) {
     const GroundPlaneResult fitted = FitGroundPlane(Unproject(frame, unproject).cloud_camera, params_.ground);
     if (fitted.valid) ground = fitted.plane;
   }
+  if (ground) last_ground_camera_ = ground;
   const Clock::time_point planed = Clock::now();
   result.has_ground_plane = ground.has_value();
   if (ground) result.ground_camera = *ground;
 
   for (std::size_t i = 0; i < trackers_.size(); ++i) {
-    result.objects.push_back({static_cast<int>(i) + 1, objects_[i].name, trackers_[i]->Update(frame, ground)});
+    result.objects.push_back({static_cast<int>(i) + 1, objects_[i].name, trackers_[i]->Update(frame, ground), {}, {}, {}});
   }
+  const Clock::time_point tracked = Clock::now();
+  for (std::size_t i = 0; i < trackers_.size(); ++i) {
+    if (touches_[i]) DetectTouch(frame, i, result.objects[i]);
+  }
+  const Clock::time_point touched = Clock::now();
+  for (std::size_t i = 0; i < trackers_.size(); ++i) Interpret(frame, i, result.objects[i]);
   const Clock::time_point end = Clock::now();
   result.timings.ground_plane_s = Seconds(start, planed);
-  result.timings.track_s = Seconds(planed, end);
+  result.timings.track_s = Seconds(planed, tracked);
+  result.timings.touch_s = Seconds(tracked, touched);
+  result.timings.interpret_s = Seconds(touched, end);
   result.timings.total_s = Seconds(start, end);
   return result;
 }

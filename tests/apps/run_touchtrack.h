@@ -6,9 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "test_paths.h"
 
@@ -23,6 +26,14 @@ struct CommandRun {
 inline std::string ReadFile(const std::filesystem::path& path) {
   std::ifstream in(path);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Every line of a JSON-lines file, parsed.
+inline std::vector<nlohmann::json> JsonLines(const std::filesystem::path& file) {
+  std::vector<nlohmann::json> records;
+  std::stringstream stream(ReadFile(file));
+  for (std::string line; std::getline(stream, line);) records.push_back(nlohmann::json::parse(line));
+  return records;
 }
 
 // A path in single quotes for the shell.

@@ -22,13 +22,7 @@ using testing::CommandRun;
 
 using testing::Quoted;
 
-std::vector<nlohmann::json> JsonLines(const fs::path& file) {
-  std::vector<nlohmann::json> records;
-  std::stringstream stream(testing::ReadFile(file));
-  for (std::string line; std::getline(stream, line);) records.push_back(nlohmann::json::parse(line));
-  return records;
-}
-
+using testing::JsonLines;
 class TrackCliTest : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -18,12 +18,15 @@ struct Mesh {
   std::vector<Eigen::Vector3f> normals;   // per vertex, unit, outward; empty or same length as vertices
   std::vector<Rgb8> colors;               // per vertex; empty or same length as vertices
   std::vector<Eigen::Vector3i> faces;     // triangles, counter-clockwise seen from outside; may be empty
+  std::vector<std::int32_t> labels;       // per vertex, a PLY file's integer `zone` or `label` property (zone
+                                          // files name zones by it); empty or same length as vertices
 
   [[nodiscard]] std::size_t n_vertices() const { return vertices.size(); }
   [[nodiscard]] std::size_t n_faces() const { return faces.size(); }
   [[nodiscard]] bool HasFaces() const { return !faces.empty(); }
   [[nodiscard]] bool HasNormals() const { return !normals.empty(); }
   [[nodiscard]] bool HasColors() const { return !colors.empty(); }
+  [[nodiscard]] bool HasLabels() const { return !labels.empty(); }
 };
 
 struct AxisAlignedBox {

@@ -75,8 +75,12 @@ inline std::string BoundText(double bound) {
 }
 
 inline std::string RangeText(const ParamRange& range) {
-  return (std::isinf(range.min) ? "(-inf" : "[" + BoundText(range.min)) + ", " +
-         (std::isinf(range.max) ? "inf)" : BoundText(range.max) + "]");
+  // Appended piece by piece: GCC 12 misreads a chain of + here as an overlapping copy (-Wrestrict).
+  std::string text = std::isinf(range.min) ? "(-inf" : "[";
+  if (!std::isinf(range.min)) text.append(BoundText(range.min));
+  text.append(", ");
+  text.append(std::isinf(range.max) ? "inf)" : BoundText(range.max).append("]"));
+  return text;
 }
 
 // Parses `text` as T; false when it is not a whole value of that type.
@@ -134,6 +138,20 @@ struct Setter {
   }
 };
 
+struct RangeChecker {
+  std::string_view stage;
+  template <typename T>
+  void operator()(std::string_view name, T& field, ParamRange range, std::string_view) {
+    if constexpr (!std::is_same_v<T, bool>) {
+      const auto value = static_cast<double>(field);
+      if (!(value >= range.min && value <= range.max)) {  // NaN too
+        throw Error(std::string(stage) + "." + std::string(name) + ": " + ValueText(field) +
+                    " is out of range; expected a value in " + RangeText(range));
+      }
+    }
+  }
+};
+
 }  // namespace params_detail
 
 // Every field of `params` with its current value as the default.
@@ -143,6 +161,14 @@ std::vector<ParamInfo> DescribeParams(Params params = {}) {
   params_detail::Describer describer{std::string(Params::kStage), &out};
   params.VisitFields(describer);
   return out;
+}
+
+// Throws Error "<stage>.<name>: <value> is out of range; expected a value in <range>" for
+// the first field outside its range (for Params set in code rather than through SetParam).
+template <typename Params>
+void CheckParamRanges(Params params) {
+  params_detail::RangeChecker checker{Params::kStage};
+  params.VisitFields(checker);
 }
 
 // Sets the field called `name` from its text form. Throws Error naming `source`, the stage,

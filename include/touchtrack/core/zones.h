@@ -51,9 +51,17 @@ struct CylinderSectorZone {
   [[nodiscard]] Eigen::Vector3f PointAt(float angle_rad, float height_m, float radius_m) const;
 };
 
-using ZoneShape = std::variant<BoxZone, SphereZone, CylinderSectorZone>;
+// The points within max_distance_m of any of points_model_m: a zone given by labelled or
+// coloured vertices of the model (io/zone_file.h resolves those against the mesh). Brute
+// force over the points (a zone holds hundreds to a few thousand).
+struct VertexSetZone {
+  std::vector<Eigen::Vector3f> points_model_m;
+  float max_distance_m = 0.0F;
+};
 
-// The shape's name in files and messages: "box", "sphere", "cylinder_sector".
+using ZoneShape = std::variant<BoxZone, SphereZone, CylinderSectorZone, VertexSetZone>;
+
+// The shape's name in files and messages: "box", "sphere", "cylinder_sector", "vertex_set".
 [[nodiscard]] const char* ShapeName(const ZoneShape& shape);
 
 // Whether the point (model frame, metres) lies in the shape (boundaries included).

@@ -1,0 +1,37 @@
+// A scenario played as a live source (io/frame_source.h): frames simulated one by one and,
+// when paced, delivered at the scene's rate as a camera would (`record --input sim://NAME`),
+// so that recording and the frame loop can be tested without a device.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "touchtrack/io/frame_source.h"
+#include "touchtrack/sim/frame_simulator.h"
+#include "touchtrack/sim/scenario.h"
+
+namespace touchtrack {
+
+class SimulatedSource final : public FrameSource {
+ public:
+  // Plays scene `scene` of `scenario` (which it keeps). Throws Error for a scene it does not have.
+  SimulatedSource(std::unique_ptr<Scenario> scenario, std::size_t scene, const RenderParams& render,
+                  const KinectSensorParams& sensor, bool paced);
+
+  [[nodiscard]] const FrameSourceInfo& info() const override { return info_; }
+  // The next frame, at its time when paced; nullopt after the scene's last frame.
+  [[nodiscard]] std::optional<RgbdFrame> Next() override;
+
+ private:
+  std::unique_ptr<Scenario> scenario_;
+  std::size_t scene_;
+  FrameSimulator simulator_;
+  ScenarioFrame world_;
+  bool paced_;
+  int next_ = 0;
+  std::chrono::steady_clock::time_point start_;
+  FrameSourceInfo info_;
+};
+
+}  // namespace touchtrack

@@ -1,0 +1,72 @@
+// Our touch detector (TouchKind::kDefault): see touch.h for the steps.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "touchtrack/touch/crop_render.h"
+#include "touchtrack/touch/touch.h"
+
+namespace touchtrack {
+
+class DefaultTouchDetector final : public TouchDetector {
+ public:
+  // Throws Error for a parameter out of range or leave_gap_m < enter_gap_m.
+  explicit DefaultTouchDetector(const TouchParams& params);
+
+  [[nodiscard]] TouchResult Update(const TouchInput& input) override;
+  void Reset() override;
+
+ private:
+  struct FingerPoint {
+    int x = 0;
+    int y = 0;
+    Eigen::Vector3f p_camera = Eigen::Vector3f::Zero();
+    float surface_distance_m = 0.0F;
+    Eigen::Vector3f surface_camera = Eigen::Vector3f::Zero();  // nearest rendered surface point
+  };
+
+  void RenderModel(const TouchInput& input, const CropRect& rect);
+  void Classify(const TouchInput& input);
+  [[nodiscard]] bool ExplainedBySilhouette(int x, int y, float z) const;
+  bool SelectFinger();
+  // Nearest rendered surface point to p_camera, searched around its pixel (stride px apart).
+  [[nodiscard]] float NearestSurface(const Eigen::Vector3f& p_camera, int stride, Eigen::Vector3f& nearest) const;
+  [[nodiscard]] Eigen::Vector3f FitSphere(const std::vector<Eigen::Vector3f>& tip, const Eigen::Vector3f& tip_mean,
+                                          float radius) const;
+  [[nodiscard]] Eigen::Vector3f FitFingertip(const Eigen::Vector3f& tip_mean, float radius) const;
+  [[nodiscard]] float FingerRadius() const;
+  void MeasureRadius(const std::vector<Eigen::Vector3f>& tip, const Eigen::Vector3f& centre, float radius);
+  void MeasureFinger(TouchResult& result);
+  void ApplyHysteresis(const TouchInput& input, TouchResult& result);
+
+  TouchParams params_;
+  // Per frame, reused.
+  CropDepth model_depth_;
+  std::vector<Eigen::Vector3f> vertices_camera_;
+  std::vector<Eigen::Vector3f> surface_camera_;   // rendered surface points of the crop (zero where none)
+  std::vector<Eigen::Vector3f> measured_camera_;  // measured points of the crop (z = 0 where none)
+  std::vector<std::uint8_t> kind_;                // per crop pixel: see Classify
+  std::vector<int> component_;                    // per crop pixel: region index or -1
+  std::vector<int> queue_;
+  std::vector<FingerPoint> finger_;
+  std::vector<Hsv> model_hues_;                   // saturated hues of the model's colours
+  const Mesh* hues_of_ = nullptr;
+  CameraIntrinsics intrinsics_;
+  Pose model_T_camera_ = Pose::Identity();
+  Eigen::Vector3f box_min_model_ = Eigen::Vector3f::Zero();
+  Eigen::Vector3f box_max_model_ = Eigen::Vector3f::Zero();
+  float model_z_min_m_ = 0.0F;
+  float model_z_max_m_ = 0.0F;
+  // Hysteresis state.
+  bool touching_ = false;
+  int down_count_ = 0;
+  int up_count_ = 0;
+  int missing_count_ = 0;
+  std::optional<Eigen::Vector3f> smoothed_contact_model_m_;
+  std::vector<float> radius_history_;  // the finger's measured radii, this sequence
+};
+
+}  // namespace touchtrack

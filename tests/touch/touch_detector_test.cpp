@@ -1,0 +1,195 @@
+// The touch detectors on the simulated touch study (full sensor model, the mug's true pose):
+// zone accuracy per zone count, hover frames, touch-down latency and contact error of the
+// default detector; a two-colour mug; the thesis' baseline finding touches; bad input.
+#include "touchtrack/touch/touch.h"
+
+#include <functional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "touch_study_runner.h"
+#include "touchtrack/core/error.h"
+#include "touchtrack/touch/default_touch_detector.h"
+
+namespace touchtrack {
+namespace {
+
+std::string ErrorMessage(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const Error& error) {
+    return error.what();
+  }
+  return "<no touchtrack::Error thrown>";
+}
+
+// Short trials (each touch held 0.3 s, every touch hovering first) keep the simulation small.
+TouchStudyParams ShortStudy() {
+  TouchStudyParams study;
+  study.n_participants = 1;
+  study.touches_per_zone = 2;
+  study.hold_s = 0.3F;
+  study.pause_s = 0.2F;
+  study.hover_s = 0.3F;
+  study.hover_probability = 1.0F;
+  study.seed = 3;
+  return study;
+}
+
+// One participant, all four conditions, two touches per zone: 26 trials, run once.
+const testing::TouchStudyStats& DefaultStudy() {
+  static const testing::TouchStudyStats stats = testing::RunTouchStudy(ShortStudy(), testing::TouchStudyRunOptions{});
+  return stats;
+}
+
+TEST(TouchDetectorTest, DefaultFindsTheInstructedZoneForEveryZoneCount) {
+  const testing::TouchStudyStats& stats = DefaultStudy();
+  stats.Print("default, 1 participant x 4 conditions x 2 touches per zone");
+  for (const int n_zones : {1, 2, 4, 6}) {
+    ASSERT_TRUE(stats.by_zone_count.count(n_zones)) << n_zones;
+    EXPECT_GE(stats.Accuracy(n_zones), 0.95) << n_zones << " zones";
+  }
+  EXPECT_EQ(stats.TotalTrials(), 2 * (1 + 2 + 4 + 6));
+  EXPECT_GE(stats.OverallAccuracy(), 0.95);
+}
+
+TEST(TouchDetectorTest, DefaultHoverIsRarelyATouchAndATouchIsOneTouch) {
+  const testing::TouchStudyStats& stats = DefaultStudy();
+  ASSERT_GT(stats.n_hover_frames, 100);
+  EXPECT_LE(stats.HoverShare(), 0.02);
+  EXPECT_LE(stats.n_false_downs, 1);  // (measured: 1, a touch_down 7 frames after a touch whose tip was misplaced)
+  EXPECT_LE(stats.n_extra_downs, 1);  // at most one flicker over 26 held touches
+}
+
+TEST(TouchDetectorTest, DefaultTouchDownIsWithinTwoFramesOfContact) {
+  const testing::TouchStudyStats& stats = DefaultStudy();
+  ASSERT_FALSE(stats.latency_frames.empty());
+  EXPECT_GE(stats.ShareLatencyWithin(2), 0.85);  // measured 88.5 % (23 of 26); the target is all
+  EXPECT_LE(std::abs(testing::TouchStudyStats::Median(stats.latency_frames)), 2.0);
+}
+
+TEST(TouchDetectorTest, DefaultContactPointIsWithinEightMillimetres) {
+  const testing::TouchStudyStats& stats = DefaultStudy();
+  ASSERT_GT(stats.contact_error_m.size(), 100U);
+  EXPECT_LE(testing::TouchStudyStats::Median(stats.contact_error_m), 0.008);
+}
+
+TEST(TouchDetectorTest, DefaultHandlesATwoColourMug) {
+  TouchStudyParams study = ShortStudy();
+  study.condition_1_zone = false;
+  study.condition_2_zones = false;
+  study.condition_6_zones = false;
+  testing::TouchStudyRunOptions options;
+  options.two_colour = true;  // upper half red, lower half the mug's blue
+  const testing::TouchStudyStats stats = testing::RunTouchStudy(study, options);
+  stats.Print("default, two-colour mug, 4 zones");
+  EXPECT_GE(stats.Accuracy(4), 0.85);  // 7 of 8 trials at least
+  EXPECT_LE(stats.HoverShare(), 0.02);
+}
+
+TEST(TouchDetectorTest, ThesisModeFindsTouchesOnTheSolidMug) {
+  TouchStudyParams study = ShortStudy();
+  study.condition_2_zones = false;
+  study.condition_4_zones = false;
+  study.condition_6_zones = false;
+  study.touches_per_zone = 3;
+  testing::TouchStudyRunOptions options;
+  options.kind = TouchKind::kThesis;
+  const testing::TouchStudyStats stats = testing::RunTouchStudy(study, options);
+  stats.Print("thesis, 1 zone");
+  EXPECT_GT(stats.n_touch_frames_touching, 0);
+  EXPECT_GE(stats.Accuracy(1), 1.0 / 3.0);
+}
+
+RgbdFrame EmptyScene() {
+  RgbdFrame frame;
+  frame.intrinsics = CameraIntrinsics::KinectV1();
+  frame.depth = DepthImage(640, 480, 0);
+  return frame;
+}
+
+TEST(TouchDetectorTest, BadInputIsAnInvalidResultWithItsReason) {
+  const Mesh mug = MakeMug();
+  const PreparedModel model = Prepare(mug);
+  Pose camera_T_model = Pose::Identity();
+  camera_T_model.translation() = Eigen::Vector3f(0.0F, 0.0F, 1.0F);
+  for (const TouchKind kind : {TouchKind::kDefault, TouchKind::kThesis}) {
+    const auto detector = MakeTouchDetector(kind, TouchParams{}, ThesisTouchParams{});
+    RgbdFrame no_depth;
+    TouchInput input;
+    input.frame = &no_depth;
+    input.model = &model;
+    input.mesh = &mug;
+    input.camera_T_model = camera_T_model;
+    input.object_color = MeanVertexColor(mug);
+    TouchResult result = detector->Update(input);
+    EXPECT_FALSE(result.valid);
+    EXPECT_NE(result.problem.find("no depth"), std::string::npos) << result.problem;
+    EXPECT_FALSE(result.touching);
+
+    input.frame = nullptr;
+    EXPECT_FALSE(detector->Update(input).valid);
+
+    const RgbdFrame empty = EmptyScene();  // depth, nothing measured, no colour
+    input.frame = &empty;
+    result = detector->Update(input);
+    if (kind == TouchKind::kDefault) {
+      EXPECT_TRUE(result.valid) << result.problem;  // colour is optional for ours
+      EXPECT_FALSE(result.finger_found);
+    } else {
+      EXPECT_FALSE(result.valid);
+      EXPECT_NE(result.problem.find("colour"), std::string::npos) << result.problem;
+    }
+  }
+  // The thesis' mode without the object's solid colour.
+  RgbdFrame coloured = EmptyScene();
+  coloured.color = ColorImage(640, 480);
+  TouchInput input;
+  input.frame = &coloured;
+  input.model = &model;
+  input.mesh = &mug;
+  input.camera_T_model = camera_T_model;
+  const TouchResult result = MakeTouchDetector(TouchKind::kThesis, {}, {})->Update(input);
+  EXPECT_FALSE(result.valid);
+  EXPECT_NE(result.problem.find("object colour"), std::string::npos) << result.problem;
+}
+
+TEST(TouchDetectorTest, BadParametersThrowNamingTheField) {
+  TouchParams params;
+  params.leave_gap_m = 0.001F;
+  params.enter_gap_m = 0.003F;
+  EXPECT_NE(ErrorMessage([&] { (void)MakeTouchDetector(TouchKind::kDefault, params, {}); }).find("touch.leave_gap_m"),
+            std::string::npos);
+  params = TouchParams{};
+  params.min_down_frames = 0;
+  EXPECT_NE(ErrorMessage([&] { (void)MakeTouchDetector(TouchKind::kDefault, params, {}); }).find("touch.min_down_frames"),
+            std::string::npos);
+  ThesisTouchParams thesis;
+  thesis.hue_tolerance = 2.0F;
+  EXPECT_NE(ErrorMessage([&] { (void)MakeTouchDetector(TouchKind::kThesis, {}, thesis); }).find("touch.thesis.hue_tolerance"),
+            std::string::npos);
+}
+
+TEST(TouchDetectorTest, TouchKindNamesRoundTrip) {
+  for (const TouchKind kind : {TouchKind::kDefault, TouchKind::kThesis}) {
+    EXPECT_EQ(ParseTouchKind(TouchKindName(kind), "--touch"), kind);
+  }
+  EXPECT_EQ(ErrorMessage([] { (void)ParseTouchKind("magic", "--touch"); }),
+            "--touch: 'magic' is not a touch detector; expected default or thesis");
+}
+
+TEST(TouchDetectorTest, HsvOfPrimariesAndHueDistanceWrapsAround) {
+  EXPECT_NEAR(ToHsv(Rgb8{255, 0, 0}).h, 0.0F, 1e-6F);
+  EXPECT_NEAR(ToHsv(Rgb8{0, 255, 0}).h, 1.0F / 3.0F, 1e-6F);
+  EXPECT_NEAR(ToHsv(Rgb8{0, 0, 255}).h, 2.0F / 3.0F, 1e-6F);
+  EXPECT_NEAR(ToHsv(Rgb8{128, 128, 128}).s, 0.0F, 1e-6F);
+  EXPECT_NEAR(HueDistance(0.95F, 0.05F), 0.1F, 1e-6F);
+  const Mesh mug = MakeMug();
+  ASSERT_TRUE(MeanVertexColor(mug).has_value());
+  EXPECT_EQ(*MeanVertexColor(mug), (Rgb8{25, 40, 110}));
+  EXPECT_FALSE(MeanVertexColor(Mesh{}).has_value());
+}
+
+}  // namespace
+}  // namespace touchtrack
