@@ -88,7 +88,10 @@ TEST_F(RecordCliTest, CtrlCFinalisesTheRecordingSoItReplays) {
 
 TEST_F(RecordCliTest, NoCameraABadSourceOrAUsedFolderIsOneLine) {
   for (const std::string& uri : {std::string("openni2://"), std::string("freenect://")}) {
-    const CommandRun run = Run("record --input " + uri + " -o " + Quoted(dir_ / "rec"));
+    // OpenNI2's driver plugins leak at shutdown (unloaded, so no suppression can name them):
+    // under AddressSanitizer the leak check would turn this run's exit code into its own.
+    const CommandRun run = testing::RunTouchtrack("record --input " + uri + " -o " + Quoted(dir_ / "rec"), dir_ / "run",
+                                                  "ASAN_OPTIONS=detect_leaks=0");
     EXPECT_EQ(run.exit_code, 2) << uri;
     EXPECT_NE(run.err.find(uri + ": no "), std::string::npos) << run.err;
     EXPECT_NE(run.err.find("attached"), std::string::npos) << run.err;

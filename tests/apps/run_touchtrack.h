@@ -45,10 +45,11 @@ inline std::string Quoted(const std::filesystem::path& path) {
 }
 
 // Runs touchtrack with `arguments` (already shell-quoted where needed); its output goes
-// through files in `dir`.
-inline CommandRun RunTouchtrack(const std::string& arguments, const std::filesystem::path& dir) {
+// through files in `dir`. `environment`: NAME=value assignments for it.
+inline CommandRun RunTouchtrack(const std::string& arguments, const std::filesystem::path& dir,
+                                const std::string& environment = "") {
   std::filesystem::create_directories(dir);
-  const std::string command = std::string("'") + TOUCHTRACK_EXECUTABLE + "' " + arguments + " >'" +
+  const std::string command = environment + " '" + TOUCHTRACK_EXECUTABLE + "' " + arguments + " >'" +
                               (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
   const int status = std::system(command.c_str());
   CommandRun run;
