@@ -3,6 +3,8 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
+#include <cstring>
 #include <condition_variable>
 #include <mutex>
 #include <string>
@@ -55,11 +57,28 @@ class OscReceiver {
     auto* self = static_cast<OscReceiver*>(user);
     OscMessage r{path, types, {}, {}};
     for (int i = 0; i < argc; ++i) {
+      // liblo aligns arguments to 4 bytes, not to lo_arg's 8: copy them out, do not read through lo_arg.
+      const void* arg = argv[i];
       switch (types[i]) {
-        case 'i': r.numbers.push_back(argv[i]->i); break;
-        case 'f': r.numbers.push_back(static_cast<double>(argv[i]->f)); break;
-        case 's': r.strings.emplace_back(&argv[i]->s); break;
-        case 't': r.numbers.push_back(static_cast<double>(argv[i]->t.sec)); break;
+        case 'i': {
+          std::int32_t v = 0;
+          std::memcpy(&v, arg, sizeof v);
+          r.numbers.push_back(v);
+          break;
+        }
+        case 'f': {
+          float v = 0.0F;
+          std::memcpy(&v, arg, sizeof v);
+          r.numbers.push_back(static_cast<double>(v));
+          break;
+        }
+        case 's': r.strings.emplace_back(static_cast<const char*>(arg)); break;
+        case 't': {
+          std::uint32_t seconds = 0;
+          std::memcpy(&seconds, arg, sizeof seconds);
+          r.numbers.push_back(static_cast<double>(seconds));
+          break;
+        }
         default: break;
       }
     }
