@@ -18,6 +18,7 @@
 
 #include "io/image_codec.h"
 #include "io/sequence_readers.h"
+#include "io/json_numbers.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/zone_file.h"
 
@@ -28,26 +29,9 @@ using OrderedJson = nlohmann::ordered_json;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// The double whose shortest decimal form is the float's, so 0.1F is written as 0.1.
-double FloatForJson(float value) {
-  std::array<char, 32> text{};
-  const auto [end, ec] = std::to_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc{}) return static_cast<double>(value);
-  *end = '\0';
-  return std::strtod(text.data(), nullptr);
-}
-
-// Millimetres from metres at 9 significant digits (what a float holds): reads back (× 0.001,
-// to float) as the same float.
-double MillimetresForJson(float metres) {
-  std::array<char, 40> text{};
-  std::snprintf(text.data(), text.size(), "%.9g", FloatForJson(metres) * 1000.0);
-  return std::strtod(text.data(), nullptr);
-}
-
-OrderedJson MillimetreArray(const Eigen::Vector3f& p_m) {
-  return OrderedJson::array({MillimetresForJson(p_m.x()), MillimetresForJson(p_m.y()), MillimetresForJson(p_m.z())});
-}
+using json_numbers::FloatForJson;
+using json_numbers::MillimetreArray;
+using json_numbers::MillimetresForJson;
 
 OrderedJson TrialJson(const TouchTrial& trial) {
   OrderedJson out;
