@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -277,6 +279,30 @@ std::vector<Down> DownsOf(const std::vector<TouchFrameRecord>& frames) {
   return downs;
 }
 
+// The first frame of [from, to) (from <= to) detected as touching. Looked up frame by frame
+// when the range is no longer than the detection, otherwise over the detected frames: a range
+// of 10^18 frames in a ground-truth file must not stall the evaluation (fuzz/touch_truth).
+std::optional<std::int64_t> FirstTouchingFrame(const std::vector<TouchFrameRecord>& detected, const FrameIndex& index,
+                                               std::int64_t from, std::int64_t to) {
+  const auto touching = [&index](std::int64_t f) {
+    const auto it = index.find(f);
+    return it != index.end() && it->second->touching;
+  };
+  if (static_cast<std::uint64_t>(to) - static_cast<std::uint64_t>(from) <= detected.size()) {
+    for (std::int64_t f = from; f < to; ++f) {
+      if (touching(f)) return f;
+    }
+    return std::nullopt;
+  }
+  std::optional<std::int64_t> first;
+  for (const TouchFrameRecord& record : detected) {
+    if (record.frame >= from && record.frame < to && (!first || record.frame < *first) && touching(record.frame)) {
+      first = record.frame;
+    }
+  }
+  return first;
+}
+
 void AddTrials(const TouchEvalScene& scene, const ZoneSet& layout, const FrameIndex& index, TouchConditionResult& result) {
   const std::vector<Down> downs = DownsOf(scene.detected);
   std::size_t n_scene_trials = 0, n_scene_correct = 0;
@@ -308,15 +334,12 @@ void AddTrials(const TouchEvalScene& scene, const ZoneSet& layout, const FrameIn
     ++result.n_held_touches;
     const bool first_in_touch = first != nullptr && in(first->frame, trial.touch_start_im_id, trial.touch_end_im_id);
     result.n_spurious_downs += first_in_touch ? n_downs_in_touch - 1 : n_downs_in_touch;
-    bool found_touching = false;
-    for (std::int64_t f = trial.touch_start_im_id; f < trial.touch_end_im_id && !found_touching; ++f) {
-      const auto it = index.find(f);
-      if (it != index.end() && it->second->touching) {
-        result.latencies_frames.push_back(static_cast<double>(f - trial.touch_start_im_id));
-        found_touching = true;
-      }
+    if (const std::optional<std::int64_t> f =
+            FirstTouchingFrame(scene.detected, index, trial.touch_start_im_id, trial.touch_end_im_id)) {
+      result.latencies_frames.push_back(static_cast<double>(*f - trial.touch_start_im_id));
+    } else {
+      ++result.n_latency_missed;
     }
-    if (!found_touching) ++result.n_latency_missed;
   }
   if (n_scene_trials > 0) {
     result.scene_accuracies.push_back(static_cast<double>(n_scene_correct) / static_cast<double>(n_scene_trials));
@@ -375,6 +398,9 @@ std::vector<TouchFrameRecord> ReadTrackTouches(const fs::path& file, int object_
       throw FileError(file, "line " + std::to_string(line) + ": expected one JSON object per line (track --out)");
     }
     const LineFields f(file, line, root, "");
+    if (const json* type = f.Find("type"); type != nullptr && type->is_string() && type->get<std::string>() == "frame_skipped") {
+      continue;  // a frame the reader could not read (docs/formats.md): no touch was looked for
+    }
     if (const json* end = f.Find("end_of_sequence"); end != nullptr && end->is_boolean() && end->get<bool>()) {
       // The touch_ups of touches still held at the end: they belong after the last frame.
       if (records.empty()) throw f.Problem("end_of_sequence", "before any frame; expected it on the last line");

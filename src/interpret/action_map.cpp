@@ -1,6 +1,8 @@
 #include "touchtrack/interpret/action_map.h"
 
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -70,17 +72,20 @@ ActionMap ActionMap::Read(const std::filesystem::path& file) {
   json root;
   try {
     root = json::parse(text.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number past double (1e400)
     throw FileError(file, std::string("is not JSON: ") + e.what());
   }
   if (!root.is_object()) throw FileError(file, "expected an object {\"format\", \"version\", \"actions\"}");
-  if (root.value("format", std::string()) != kActionMapFormat) {
+  const auto format = root.find("format");
+  if (format == root.end() || !format->is_string() || format->get<std::string>() != kActionMapFormat) {
     throw FileError(file, std::string("format: expected \"") + kActionMapFormat + "\"");
   }
   const auto version = root.find("version");
   if (version == root.end() || !version->is_number_integer()) throw FileError(file, "version: expected a whole number");
-  if (version->get<int>() > kActionMapVersion || version->get<int>() < 1) {
-    throw FileError(file, "version: " + std::to_string(version->get<int>()) + " is not supported; expected 1 to " +
+  // As a whole 64-bit number: 4294967297 must not pass as 1 (get<int> would truncate it).
+  const bool huge = version->is_number_unsigned() && version->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+  if (huge || version->get<std::int64_t>() > kActionMapVersion || version->get<std::int64_t>() < 1) {
+    throw FileError(file, "version: " + version->dump() + " is not supported; expected 1 to " +
                               std::to_string(kActionMapVersion));
   }
   const auto actions = root.find("actions");

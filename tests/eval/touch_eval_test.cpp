@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -341,6 +343,29 @@ TEST(ReadTrackTouches, NamesTheFileLineAndFieldOfEveryError) {
   ASSERT_EQ(read[1].events.size(), 1U);
   EXPECT_EQ(read[1].events[0].type, TouchEventType::kUp);
   EXPECT_EQ(read[1].events[0].zone_id, 2);
+}
+
+// Found by fuzz/touch_truth_fuzzer: a trial whose touch range ends near the largest im_id
+// made the latency search walk every frame id of the range (a hang). Read back from the file
+// as eval-touch does, the evaluation finishes at once with the figures of the short range.
+TEST(EvaluateTouches, AHugeTouchRangeInTheTruthFileDoesNotStall) {
+  const fs::path folder = ScratchDir("touch_eval_huge_range");
+  const TouchTruth short_truth = ThreeZoneTruth();
+  WriteText(folder / "events.jsonl", ThreeZoneEvents(short_truth));
+  const std::vector<TouchFrameRecord> detected = ReadTrackTouches(folder / "events.jsonl");
+  for (const std::size_t trial : {std::size_t{2}, std::size_t{3}}) {  // found touching at 36 / never touched
+    TouchTruth truth = short_truth;
+    truth.trials[trial].touch_end_im_id = std::numeric_limits<std::int64_t>::max() - 1;
+    truth.trials[trial].end_im_id = std::numeric_limits<std::int64_t>::max();
+    const fs::path file = folder / ("touch_gt_" + std::to_string(trial) + ".json");
+    WriteTouchTruth(file, truth);
+    const TouchEvaluation evaluation = EvaluateTouches({{detected, ReadTouchTruth(file)}});
+    ASSERT_EQ(evaluation.conditions.size(), 1U);
+    const SummaryStats latency = evaluation.conditions[0].Latency();
+    EXPECT_EQ(latency.n, 3U) << "trial " << trial;
+    EXPECT_DOUBLE_EQ(latency.mean, 4.0 / 3.0) << "trial " << trial;
+    EXPECT_EQ(evaluation.conditions[0].n_latency_missed, 1U) << "trial " << trial;
+  }
 }
 
 }  // namespace
