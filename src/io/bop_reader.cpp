@@ -130,6 +130,30 @@ SceneCamera ReadSceneCamera(const std::filesystem::path& file) {
   return scene;
 }
 
+// BOP im_ids need not be contiguous (datasets often keep every n-th frame), but a step
+// larger than the smallest one is a gap: frames missing from a recording. One warning line.
+void WarnOfGaps(const std::filesystem::path& file, const std::vector<std::int64_t>& ids) {
+  if (ids.size() < 3) return;
+  std::int64_t step = ids[1] - ids[0];
+  for (std::size_t i = 1; i < ids.size(); ++i) step = std::min(step, ids[i] - ids[i - 1]);
+  std::size_t n_gaps = 0;
+  std::int64_t n_missing = 0;
+  std::size_t first = 0;
+  for (std::size_t i = 1; i < ids.size(); ++i) {
+    const std::int64_t gap = ids[i] - ids[i - 1];
+    if (gap == step) continue;
+    if (n_gaps++ == 0) first = i;
+    n_missing += gap / step - 1;
+  }
+  if (n_gaps == 0) return;
+  std::string line = "touchtrack: warning: ";
+  line.append(file.string()).append(": the im_ids step by ").append(std::to_string(step));
+  line.append(" but jump from ").append(std::to_string(ids[first - 1])).append(" to ").append(std::to_string(ids[first]));
+  line.append(" (").append(std::to_string(n_missing)).append(" ids missing in ").append(std::to_string(n_gaps));
+  line.append(n_gaps == 1 ? " place" : " places").append("); the frames are read as listed\n");
+  std::fputs(line.c_str(), stderr);
+}
+
 class BopSceneReader final : public SequenceReader {
  public:
   explicit BopSceneReader(const std::filesystem::path& folder) {
@@ -140,6 +164,7 @@ class BopSceneReader final : public SequenceReader {
     info_.n_frames = frames_.size();
     info_.frame_ids.reserve(frames_.size());
     for (const BopFrameEntry& entry : frames_) info_.frame_ids.push_back(entry.im_id);
+    WarnOfGaps(camera_file, info_.frame_ids);
 
     // Every listed depth image exists; the first one's header gives the size.
     for (const BopFrameEntry& entry : frames_) {
@@ -176,17 +201,20 @@ class BopSceneReader final : public SequenceReader {
   [[nodiscard]] RgbdFrame ReadFrame(std::size_t position) override {
     const BopFrameEntry& entry = frames_.at(position);
     RgbdFrame frame;
-    frame.depth = ReadDepthPng(DepthPath(entry.im_id), info_.depth_width_px, info_.depth_height_px,
-                               "like the first frame");
+    const std::filesystem::path depth_file = DepthPath(entry.im_id);
+    frame.depth = ReadFrameImage(depth_file, [&] {
+      return ReadDepthPng(depth_file, info_.depth_width_px, info_.depth_height_px, "like the first frame");
+    });
+    CheckDepthIsMeasured(depth_file, frame.depth, warned_no_depth_);
     frame.depth_unit_m = entry.depth_unit_m;
     frame.intrinsics = entry.intrinsics;
     frame.timestamp_s = entry.timestamp_s;
     frame.frame_index = entry.im_id;
     if (info_.has_color) {
       const std::filesystem::path color_file = ColorPath(entry.im_id, entry.color_is_jpg);
-      frame.color = ReadColorImage(color_file);
+      frame.color = ReadFrameImage(color_file, [&] { return ReadColorImage(color_file); });
       if (frame.color.width != frame.depth.width || frame.color.height != frame.depth.height) {
-        throw FileError(color_file, "colour image is " + std::to_string(frame.color.width) + "x" +
+        throw FrameReadError(color_file, "colour image is " + std::to_string(frame.color.width) + "x" +
                                         std::to_string(frame.color.height) + "; expected " +
                                         std::to_string(frame.depth.width) + "x" +
                                         std::to_string(frame.depth.height) + " like its depth image (registered)");
@@ -341,6 +369,7 @@ class BopSceneReader final : public SequenceReader {
   }
 
   SequenceInfo info_;
+  bool warned_no_depth_ = false;
   std::vector<BopFrameEntry> frames_;                       // sorted by im_id; position = index
   std::vector<std::vector<GroundTruthPose>> ground_truth_;  // per position, or empty without scene_gt.json
 };

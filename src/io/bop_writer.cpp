@@ -90,6 +90,7 @@ std::string JsonByImId(const std::map<std::int64_t, OrderedJson>& entries) {
 
 // The images of one frame, to encode and write.
 struct ImageJob {
+  std::int64_t im_id = 0;
   std::filesystem::path depth_file;
   std::filesystem::path color_file;  // empty: no colour
   DepthImage depth;
@@ -143,6 +144,14 @@ class EncoderPool {
     RethrowLocked();
   }
 
+  // The im_ids whose images failed since the last call (their files are missing or partial).
+  std::vector<std::int64_t> TakeFailed() {
+    const std::lock_guard lock(mutex_);
+    std::vector<std::int64_t> failed;
+    failed.swap(failed_);
+    return failed;
+  }
+
  private:
   void Work() {
     std::unique_lock lock(mutex_);
@@ -161,6 +170,7 @@ class EncoderPool {
       }
       lock.lock();
       if (failure && !error_) error_ = failure;
+      if (failure) failed_.push_back(job->im_id);
       --n_running_;
       free_.push_back(std::move(job));
       changed_.notify_all();
@@ -181,6 +191,7 @@ class EncoderPool {
   std::size_t n_running_ = 0;
   bool stopping_ = false;
   std::exception_ptr error_;
+  std::vector<std::int64_t> failed_;
   std::vector<std::thread> threads_;
 };
 
@@ -267,7 +278,14 @@ void BopSceneWriter::Write(const RgbdFrame& frame, const std::vector<GroundTruth
   const std::filesystem::path depth_file = s.folder / "depth" / ImageName(frame.frame_index);
   const std::filesystem::path color_file = with_color ? s.folder / "rgb" / ImageName(frame.frame_index) : "";
   if (s.encoders) {
-    std::unique_ptr<ImageJob> job = s.encoders->Acquire();
+    std::unique_ptr<ImageJob> job;
+    try {
+      job = s.encoders->Acquire();  // rethrows an earlier image's error
+    } catch (...) {
+      for (const std::int64_t im_id : s.encoders->TakeFailed()) s.frames.erase(im_id);
+      throw;
+    }
+    job->im_id = frame.frame_index;
     job->depth_file = depth_file;
     job->color_file = color_file;
     if (same_unit) {
@@ -300,7 +318,20 @@ void BopSceneWriter::Write(const RgbdFrame& frame, const std::vector<GroundTruth
 
 void BopSceneWriter::Finish() {
   State& s = *state_;
-  if (s.encoders) s.encoders->Drain();  // the JSON lists only frames whose images exist
+  if (s.encoders) {
+    // The JSON lists only frames whose images exist: a frame whose image could not be
+    // written (a full disk) is dropped from it, here and on every later Finish().
+    const auto forget_failed = [&s] {
+      for (const std::int64_t im_id : s.encoders->TakeFailed()) s.frames.erase(im_id);
+    };
+    try {
+      s.encoders->Drain();
+    } catch (...) {
+      forget_failed();
+      throw;
+    }
+    forget_failed();
+  }
   const double depth_scale_mm = MillimetresForJson(s.options.depth_unit_m);
   std::map<std::int64_t, OrderedJson> cameras;
   std::map<std::int64_t, OrderedJson> timestamps;

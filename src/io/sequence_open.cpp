@@ -1,6 +1,7 @@
 // OpenSequence: which reader a folder needs, decided from the files it holds.
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <system_error>
@@ -28,6 +29,22 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& file) {
     const std::size_t end_of_id = what.find("] ");
     if (what.rfind("[json.exception.", 0) == 0 && end_of_id != std::string::npos) what.erase(0, end_of_id + 2);
     throw FileError(file, "invalid JSON: " + what);
+  }
+}
+
+void CheckDepthIsMeasured(const std::filesystem::path& file, const DepthImage& depth, bool& warned_no_depth) {
+  if (depth.pixels.empty()) return;
+  const auto [lowest, highest] = std::minmax_element(depth.pixels.begin(), depth.pixels.end());
+  if (*lowest == 65535) {
+    throw FrameReadError(file, "every pixel is 65535, the largest value: not a depth measurement "
+                               "(a saturated or wrongly converted image?)");
+  }
+  if (*highest == 0 && !warned_no_depth) {
+    warned_no_depth = true;
+    std::string line = "touchtrack: warning: ";
+    line.append(file.string()).append(": no depth measurement in the frame (every pixel is 0); it is processed as an "
+                                      "empty view (later such frames are not reported)\n");
+    std::fputs(line.c_str(), stderr);
   }
 }
 
@@ -70,6 +87,60 @@ std::vector<std::filesystem::path> BopScenesUnderRoot(const std::filesystem::pat
 }
 
 }  // namespace
+
+FrameReadError::FrameReadError(const std::filesystem::path& file, const std::string& reason)
+    : Error(FileError(file, reason).what()), file_(file.string()), reason_(reason) {}
+
+SkippedFrame MakeSkippedFrame(const SequenceReader& reader, std::size_t position, const FrameReadError& error) {
+  SkippedFrame skipped;
+  skipped.position = position;
+  const std::vector<std::int64_t>& ids = reader.info().frame_ids;
+  skipped.frame_id = position < ids.size() ? ids[position] : static_cast<std::int64_t>(position);
+  skipped.timestamp_s = reader.TimestampS(position);
+  skipped.file = error.file();
+  skipped.reason = error.reason();
+  return skipped;
+}
+
+std::string SkippedFrameJsonLine(const SkippedFrame& skipped) {
+  nlohmann::ordered_json line;
+  line["type"] = "frame_skipped";
+  line["frame"] = skipped.frame_id;
+  line["timestamp_s"] = skipped.timestamp_s;
+  line["file"] = skipped.file;
+  line["reason"] = skipped.reason;
+  return line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+void WarnSkippedFrame(const SkippedFrame& skipped) {
+  std::string line = "touchtrack: warning: ";
+  line.append(skipped.file).append(": ").append(skipped.reason);
+  line.append("; skipped frame ").append(std::to_string(skipped.frame_id)).append("\n");
+  std::fputs(line.c_str(), stderr);
+}
+
+Error NoReadableFrameError(const std::filesystem::path& sequence, const std::vector<SkippedFrame>& skipped) {
+  std::string what = "no frame could be read: all ";
+  what.append(std::to_string(skipped.size())).append(" were skipped");
+  if (!skipped.empty()) what.append(" (the first: ").append(skipped.front().file).append(": ").append(skipped.front().reason).append(")");
+  return FileError(sequence, what);
+}
+
+std::optional<RgbdFrame> SequenceReader::Next() {
+  while (next_position_ < size()) {
+    const std::size_t position = next_position_++;
+    try {
+      RgbdFrame frame = ReadFrame(position);
+      ++n_returned_;
+      return frame;
+    } catch (const FrameReadError& error) {
+      skipped_.push_back(MakeSkippedFrame(*this, position, error));
+      WarnSkippedFrame(skipped_.back());
+    }
+  }
+  if (n_returned_ == 0 && !skipped_.empty()) throw NoReadableFrameError(info().path, skipped_);
+  return std::nullopt;
+}
 
 std::string_view SequenceFormatName(SequenceFormat format) {
   switch (format) {

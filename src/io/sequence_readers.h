@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -24,5 +25,26 @@ namespace touchtrack::sequence_detail {
 // A camera.json: {"fx", "fy", "cx", "cy", "width", "height"} in pixels. Throws Error naming
 // the file and the field.
 [[nodiscard]] CameraIntrinsics ReadCameraJson(const std::filesystem::path& file);
+
+// Runs `read` (decoding one image of a frame): an Error it throws becomes a FrameReadError
+// of `file` with the same message, so that streaming skips the frame.
+template <class Read>
+auto ReadFrameImage(const std::filesystem::path& file, Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const FrameReadError&) {
+    throw;
+  } catch (const Error& error) {
+    std::string reason = error.what();
+    const std::string prefix = file.string() + ": ";
+    if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
+    throw FrameReadError(file, reason);
+  }
+}
+
+// Depth that cannot be a measurement: every pixel 65535 is a FrameReadError; every pixel 0
+// (no measurement: a covered lens, nothing in range) is returned, with one warning line on
+// stderr the first time for this reader (`warned_no_depth`).
+void CheckDepthIsMeasured(const std::filesystem::path& file, const DepthImage& depth, bool& warned_no_depth);
 
 }  // namespace touchtrack::sequence_detail

@@ -128,17 +128,20 @@ class TumSequenceReader final : public SequenceReader {
   [[nodiscard]] RgbdFrame ReadFrame(std::size_t position) override {
     const ListEntry& entry = depth_.at(position);
     RgbdFrame frame;
-    frame.depth = ReadDepthPng(info_.path / entry.path, info_.depth_width_px, info_.depth_height_px,
-                               "like the first frame");
+    const std::filesystem::path depth_file = info_.path / entry.path;
+    frame.depth = ReadFrameImage(depth_file, [&] {
+      return ReadDepthPng(depth_file, info_.depth_width_px, info_.depth_height_px, "like the first frame");
+    });
+    CheckDepthIsMeasured(depth_file, frame.depth, warned_no_depth_);
     frame.depth_unit_m = kTumDepthUnitM;
     frame.intrinsics = info_.intrinsics;
     frame.timestamp_s = entry.timestamp_s;
     frame.frame_index = static_cast<std::int64_t>(position);
     if (rgb_for_depth_.at(position) >= 0) {
       const std::filesystem::path color_file = info_.path / rgb_[static_cast<std::size_t>(rgb_for_depth_[position])].path;
-      frame.color = ReadColorImage(color_file);
+      frame.color = ReadFrameImage(color_file, [&] { return ReadColorImage(color_file); });
       if (frame.color.width != frame.depth.width || frame.color.height != frame.depth.height) {
-        throw FileError(color_file, "colour image is " + std::to_string(frame.color.width) + "x" +
+        throw FrameReadError(color_file, "colour image is " + std::to_string(frame.color.width) + "x" +
                                         std::to_string(frame.color.height) + "; expected " +
                                         std::to_string(frame.depth.width) + "x" +
                                         std::to_string(frame.depth.height) + " like its depth image (registered)");
@@ -208,6 +211,7 @@ class TumSequenceReader final : public SequenceReader {
   }
 
   SequenceInfo info_;
+  bool warned_no_depth_ = false;
   std::vector<ListEntry> depth_;               // the frames, in depth.txt order
   std::vector<ListEntry> rgb_;
   std::vector<std::ptrdiff_t> rgb_for_depth_;  // per frame: index into rgb_, or -1

@@ -6,6 +6,44 @@
 #include "touchtrack/core/error.h"
 
 namespace touchtrack {
+namespace {
+
+// A scenario whose frames from fail_after_frames on throw, as an unplugged camera's do.
+class FailingScenario final : public Scenario {
+ public:
+  FailingScenario(std::unique_ptr<Scenario> inner, int fail_after_frames)
+      : inner_(std::move(inner)), fail_after_frames_(fail_after_frames) {}
+  [[nodiscard]] std::string_view name() const override { return inner_->name(); }
+  [[nodiscard]] const std::vector<ScenarioModel>& models() const override { return inner_->models(); }
+  [[nodiscard]] const std::vector<ScenarioScene>& scenes() const override { return inner_->scenes(); }
+  void Frame(std::size_t scene, int frame_index, ScenarioFrame& frame) const override {
+    if (frame_index >= fail_after_frames_) {
+      throw Error("sim://" + std::string(inner_->name()) + ": the simulated camera stopped delivering frames after " +
+                  std::to_string(fail_after_frames_) + " frames (sim.source.fail_after_frames); unplugged?");
+    }
+    inner_->Frame(scene, frame_index, frame);
+  }
+  [[nodiscard]] KinectSensorParams SensorFor(std::size_t scene, const KinectSensorParams& sensor) const override {
+    return inner_->SensorFor(scene, sensor);
+  }
+  void WriteSceneExtras(std::size_t scene, const std::filesystem::path& scene_folder) const override {
+    inner_->WriteSceneExtras(scene, scene_folder);
+  }
+  void WriteDatasetExtras(const std::filesystem::path& dataset_folder) const override {
+    inner_->WriteDatasetExtras(dataset_folder);
+  }
+
+ private:
+  std::unique_ptr<Scenario> inner_;
+  int fail_after_frames_;
+};
+
+}  // namespace
+
+std::unique_ptr<Scenario> WithSourceFaults(std::unique_ptr<Scenario> scenario, const SimSourceParams& params) {
+  if (params.fail_after_frames <= 0) return scenario;
+  return std::make_unique<FailingScenario>(std::move(scenario), params.fail_after_frames);
+}
 
 SimulatedSource::SimulatedSource(std::unique_ptr<Scenario> scenario, std::size_t scene, const RenderParams& render,
                                  const KinectSensorParams& sensor, bool paced)

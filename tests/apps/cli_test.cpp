@@ -197,7 +197,7 @@ TEST(CliTest, SimulateRejectsSettingsOfUnknownStages) {
   const CommandRun run = RunTouchtrack("simulate static -o '" + dataset.string() + "' --set sim.bogus.size=1");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.err, "touchtrack: --set: 'sim.bogus.size' names no stage of this command; expected stage.name with "
-                     "a stage of sim.static_scene, sim.render, sim.kinect\n");
+                     "a stage of sim.static_scene, sim.render, sim.kinect, sim.source\n");
 }
 
 TEST(CliTest, SimulatePreviewIsAContactSheetPng) {

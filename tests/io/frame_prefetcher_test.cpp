@@ -55,7 +55,7 @@ TEST(FramePrefetcherTest, AnUnreadableFrameThrowsAtItsPlaceAndTheRestFollow) {
   const fs::path folder = WriteScene("prefetch_error", 5);
   const std::unique_ptr<SequenceReader> reader = OpenSequence(folder);
   fs::resize_file(folder / "depth" / "000002.png", 20);  // truncated
-  FramePrefetcher frames(*reader);
+  FramePrefetcher frames(*reader, 0, static_cast<std::size_t>(-1), 4, UnreadableFrames::kThrow);
   EXPECT_EQ(frames.Next()->depth.pixels[0], 1);
   EXPECT_EQ(frames.Next()->depth.pixels[0], 2);
   try {

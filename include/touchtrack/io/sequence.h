@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "touchtrack/core/camera_intrinsics.h"
+#include "touchtrack/core/error.h"
 #include "touchtrack/core/pose.h"
 #include "touchtrack/core/rgbd_frame.h"
 
@@ -61,14 +62,51 @@ struct SequenceInfo {
   std::vector<std::string> unregistered_image_types;
 };
 
+// A frame whose image could not be read (corrupt, truncated, of another size than the first
+// frame, 8-bit, or all at the maximum 65535): streaming skips it with one warning line on
+// stderr and keeps it as data (SequenceReader::skipped_frames, FramePrefetcher::TakeSkipped).
+struct SkippedFrame {
+  std::size_t position = 0;    // in the reader
+  std::int64_t frame_id = 0;   // BOP im_id or TUM position (the `frame` of track's JSON lines)
+  double timestamp_s = 0.0;
+  std::string file;            // the image that could not be read
+  std::string reason;          // what was wrong with it
+};
+
+// What ReadFrame throws for one frame's unusable image (the sequence itself is fine, the
+// other frames may read): what() is "<file>: <reason>".
+class FrameReadError : public Error {
+ public:
+  FrameReadError(const std::filesystem::path& file, const std::string& reason);
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_;
+  std::string reason_;
+};
+
+class SequenceReader;
+// The skip of frame `position` of `reader` that ReadFrame rejected with `error`.
+[[nodiscard]] SkippedFrame MakeSkippedFrame(const SequenceReader& reader, std::size_t position, const FrameReadError& error);
+// The skip as a JSON line for track's output (no newline):
+// {"type":"frame_skipped","frame":N,"timestamp_s":T,"file":"…","reason":"…"}.
+[[nodiscard]] std::string SkippedFrameJsonLine(const SkippedFrame& skipped);
+// Prints "touchtrack: warning: <file>: <reason>; skipped frame <id>" on stderr.
+void WarnSkippedFrame(const SkippedFrame& skipped);
+// The Error for a sequence none of whose frames could be read.
+[[nodiscard]] Error NoReadableFrameError(const std::filesystem::path& sequence, const std::vector<SkippedFrame>& skipped);
+
 class SequenceReader {
  public:
   virtual ~SequenceReader() = default;
   [[nodiscard]] virtual const SequenceInfo& info() const = 0;
   [[nodiscard]] std::size_t size() const { return info().n_frames; }
 
-  // Decodes the frame at `position` (0 ≤ position < size()). Throws Error naming the image
-  // file for an unreadable, 8-bit or wrongly sized depth image.
+  // Decodes the frame at `position` (0 ≤ position < size()). Throws FrameReadError naming
+  // the image file for an unreadable, 8-bit, wrongly sized or all-65535 depth image (or an
+  // unreadable colour image). A depth image without any measurement (all 0) is returned,
+  // with one warning line on stderr for the first such frame.
   [[nodiscard]] virtual RgbdFrame ReadFrame(std::size_t position) = 0;
   // That frame's time in seconds, without decoding it (frames.json, TUM lists, or the
   // position over nominal_rate_hz).
@@ -78,14 +116,17 @@ class SequenceReader {
   // world_T_camera at that frame's time (TUM, interpolated), or nullopt.
   [[nodiscard]] virtual std::optional<Pose> CameraGroundTruth(std::size_t position) const = 0;
 
-  // Streaming: the next frame, or nullopt at the end.
-  [[nodiscard]] std::optional<RgbdFrame> Next() {
-    if (next_position_ >= size()) return std::nullopt;
-    return ReadFrame(next_position_++);
-  }
+  // Streaming: the next readable frame, or nullopt at the end. A frame ReadFrame rejects
+  // with FrameReadError is skipped with a warning (WarnSkippedFrame) and kept in
+  // skipped_frames(); when the end is reached without one readable frame, throws
+  // NoReadableFrameError.
+  [[nodiscard]] std::optional<RgbdFrame> Next();
+  [[nodiscard]] const std::vector<SkippedFrame>& skipped_frames() const { return skipped_; }
 
  private:
   std::size_t next_position_ = 0;
+  std::size_t n_returned_ = 0;
+  std::vector<SkippedFrame> skipped_;
 };
 
 // Detects the format from the folder's contents and opens it; everything listed is
@@ -124,6 +165,8 @@ class BopSceneWriter {
   // Waits for queued images, then writes scene_camera.json, frames.json and, if any frame
   // had ground truth, scene_gt.json.
   // May be called again after further Write()s (a checkpoint); each call rewrites all three.
+  // A frame whose image could not be written (a full disk: the error is thrown once) is left
+  // out of them, by this and every later call, so every listed frame reads back.
   void Finish();
   [[nodiscard]] std::size_t n_written() const;
 

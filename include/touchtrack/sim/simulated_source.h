@@ -6,12 +6,33 @@
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <string_view>
+
+#include "touchtrack/core/params.h"
 
 #include "touchtrack/io/frame_source.h"
 #include "touchtrack/sim/frame_simulator.h"
 #include "touchtrack/sim/scenario.h"
 
 namespace touchtrack {
+
+// How a simulated camera misbehaves, for fault tests (`--set sim.source.fail_after_frames=N`).
+struct SimSourceParams {
+  static constexpr std::string_view kStage = "sim.source";
+
+  int fail_after_frames = 0;  // > 0: the source throws, like an unplugged camera, when asked for frame N + 1
+
+  template <class Visitor>
+  void VisitFields(Visitor& v) {
+    v("fail_after_frames", fail_after_frames, ParamRange{0, 100000000},
+      "0: never; N: after N frames the source fails as an unplugged camera does (fault tests)");
+  }
+};
+
+// `scenario` as it is, or (fail_after_frames > 0) wrapped so that asking it for frame N of
+// any scene throws Error("sim://NAME: the simulated camera stopped delivering frames after N
+// frames (sim.source.fail_after_frames); unplugged?"), as a live camera that stops does.
+[[nodiscard]] std::unique_ptr<Scenario> WithSourceFaults(std::unique_ptr<Scenario> scenario, const SimSourceParams& params);
 
 class SimulatedSource final : public FrameSource {
  public:
