@@ -6,8 +6,10 @@
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/model_loader.h"
 #include "touchtrack/param_settings.h"
+#include "touchtrack/sim/gesture_script.h"
 #include "touchtrack/sim/procedural_duck.h"
 #include "touchtrack/sim/procedural_mug.h"
+#include "touchtrack/sim/simulated_source.h"
 #include "touchtrack/sim/static_scene.h"
 #include "touchtrack/sim/stress_scenarios.h"
 #include "touchtrack/sim/touch_study.h"
@@ -54,16 +56,18 @@ std::vector<ScenarioEntry> MakeScenarios() {
       {"static", "one object still on a table",
        [](const ScenarioOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
          StaticSceneParams params;
-         ApplyStageSettings(o.settings, "--set", params, render, sensor);
+         SimSourceParams source;
+         ApplyStageSettings(o.settings, "--set", params, render, sensor, source);
          std::vector<ScenarioModel> models = LoadObjects(o.objects, {"mug"});
          if (models.size() != 1) throw Error("simulate static: takes one --object, not " + std::to_string(models.size()));
-         return MakeStaticScenario(std::move(models.front()), params);
+         return WithSourceFaults(MakeStaticScenario(std::move(models.front()), params), source);
        }},
       {"track-study", "the thesis' chapter 4: objects on a toy train around an oval track, motion-capture truth",
        [](const ScenarioOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
          TrackStudyParams params;
-         ApplyStageSettings(o.settings, "--set", params, render, sensor);
-         return std::make_unique<TrackStudyScenario>(LoadObjects(o.objects, {"mug", "duck"}), params);
+         SimSourceParams source;
+         ApplyStageSettings(o.settings, "--set", params, render, sensor, source);
+         return WithSourceFaults(std::make_unique<TrackStudyScenario>(LoadObjects(o.objects, {"mug", "duck"}), params), source);
        }},
       {"touch-study", "the thesis' chapter 5: a mug with 1, 2, 4, 6 zones, 16 participants touching each zone 10 times",
        [](const ScenarioOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
@@ -71,22 +75,34 @@ std::vector<ScenarioEntry> MakeScenarios() {
          TouchStudyParams params;
          MugParams mug;
          HandParams hand;
-         ApplyStageSettings(o.settings, "--set", params, mug, hand, render, sensor);
-         return MakeTouchStudyScenario(params, mug, hand);
+         SimSourceParams source;
+         ApplyStageSettings(o.settings, "--set", params, mug, hand, render, sensor, source);
+         return WithSourceFaults(MakeTouchStudyScenario(params, mug, hand), source);
        }},
   };
+  scenarios.push_back(
+      {"gestures", "an object turned in 15° steps and back, tilted, lifted and flipped on a script (issue 7)",
+       [](const ScenarioOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
+         GestureScriptParams params;
+         SimSourceParams source;
+         ApplyStageSettings(o.settings, "--set", params, render, sensor, source);
+         std::vector<ScenarioModel> models = LoadObjects(o.objects, {"mug"});
+         if (models.size() != 1) throw Error("simulate gestures: takes one --object, not " + std::to_string(models.size()));
+         return WithSourceFaults(MakeGestureScriptScenario(std::move(models.front()), params), source);
+       }});
   for (const StressKind kind : AllStressKinds()) {
     scenarios.push_back({StressScenarioName(kind), StressHelp(kind),
                          [kind](const ScenarioOptions& o, RenderParams& render,
                                 KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
                            StressParams params;
-                           ApplyStageSettings(o.settings, "--set", params, render, sensor);
+                           SimSourceParams source;
+                           ApplyStageSettings(o.settings, "--set", params, render, sensor, source);
                            std::vector<ScenarioModel> models = LoadObjects(o.objects, {"mug"});
                            if (models.size() != 1) {
                              throw Error("simulate " + std::string(StressScenarioName(kind)) + ": takes one --object, not " +
                                          std::to_string(models.size()));
                            }
-                           return MakeStressScenario(kind, std::move(models.front()), params);
+                           return WithSourceFaults(MakeStressScenario(kind, std::move(models.front()), params), source);
                          }});
   }
   return scenarios;

@@ -123,6 +123,9 @@ std::vector<GestureEvent> GestureInterpreter::Update(const GestureInput& input) 
     if (!started_ || now_s - last_seen_s_ > static_cast<double>(params_.max_gap_s)) {
       Start(pose, input.ground_camera, now_s);
     } else {
+      // A jump corrects the poses before it too: the part-step turned since the last step
+      // is not trusted.
+      if (input.pose_jumped) turn_rad_ = turn_reference_rad_;
       Rotation(pose, !input.turn_ambiguous && !input.pose_jumped, now_s, events);
       Tilt(pose, input.ground_camera, now_s, events);
       Height(pose, input.ground_camera, now_s, events);
@@ -217,8 +220,11 @@ void GestureInterpreter::Height(const Pose& camera_T_model, const std::optional<
     point_pending_.since_s.reset();
     return;
   }
-  // Moves: the object slid while it stands (a tilt or flip shifts its centre too).
-  if (lifted_ || lean_ != Lean::kUpright) {
+  // Moves: the object slid while it stands (a tilt or flip shifts its centre too, also while
+  // it is on its way into one, before the tilt or flip has fired).
+  const Eigen::Vector3f object_up = camera_T_model.linear() * Axis(params_.up_axis);
+  const bool standing = lean_ == Lean::kUpright && AngleDeg(object_up, up) < params_.angle_tolerance_deg;
+  if (lifted_ || !standing) {
     move_pending_.since_s.reset();
     return;
   }

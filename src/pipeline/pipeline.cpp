@@ -73,7 +73,7 @@ void Pipeline::Interpret(const RgbdFrame& frame, std::size_t i, ObjectTrack& obj
   input.timestamp_s = frame.timestamp_s;
   if (object.track.valid) input.camera_T_model = object.track.camera_T_model;
   input.turn_ambiguous = object.track.ambiguous;
-  input.pose_jumped = object.track.detected || object.track.turned;
+  input.pose_jumped = object.track.detected || object.track.turned || object.track.jumped;
   input.ground_camera = last_ground_camera_;
   input.touch_events = &object.touch_events;
   object.gestures = interpreters_[i].Update(input);

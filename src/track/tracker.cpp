@@ -72,6 +72,10 @@ TrackResult ObjectTracker::FollowFrom(const RgbdFrame& frame, const Pose& predic
   result.n_occluded = icp.n_occluded;
   result.icp_iterations = icp.n_iterations;
   result.camera_T_model = icp.camera_T_model;
+  // From where depth cannot see the turn about the model's z axis (a mug's handle hidden),
+  // ICP's turn about it is noise. (Holding that turn to the prediction made the track
+  // study's errors larger, not smaller: see the issue 7 note.)
+  result.ambiguous = !TurnVisible(view);
   result.valid = icp.n_correspondences >= icp_.min_correspondences && result.quality >= params_.min_quality &&
                  result.rms_m <= params_.max_rms_m;
   return result;
@@ -83,7 +87,6 @@ TrackResult ObjectTracker::FollowFrom(const RgbdFrame& frame, const Pose& predic
 void ObjectTracker::RecheckTurn(const RgbdFrame& frame, TrackResult& result) {
   const int n_turns = static_cast<int>(std::lround(360.0F / params_.recheck_step_deg));
   TrackResult best = result;  // of all turns, the current one (k = 0) included
-  float runner_up_quality = -1.0F;
   for (int k = 1; k < n_turns; ++k) {
     Pose turned = result.camera_T_model;
     turned.linear() = turned.linear() *
@@ -91,15 +94,12 @@ void ObjectTracker::RecheckTurn(const RgbdFrame& frame, TrackResult& result) {
                                         Eigen::Vector3f::UnitZ())
                           .toRotationMatrix();
     const TrackResult candidate = FollowFrom(frame, turned);
-    if (!candidate.valid) continue;
-    if (candidate.quality > best.quality) {
-      runner_up_quality = best.quality;
-      best = candidate;
-    } else {
-      runner_up_quality = std::max(runner_up_quality, candidate.quality);
-    }
+    // A turn about the z axis keeps the axis: a candidate whose ICP tipped it has found
+    // another object, or the same upside down.
+    const float axis_cos = candidate.camera_T_model.linear().col(2).dot(result.camera_T_model.linear().col(2));
+    if (!candidate.valid || axis_cos < std::cos(params_.recheck_max_tip_deg * 3.14159265F / 180.0F)) continue;
+    if (candidate.quality > best.quality) best = candidate;
   }
-  ambiguous_ = best.quality - runner_up_quality < params_.recheck_min_gain;
   if (best.quality >= result.quality + params_.recheck_min_gain) {
     const bool detected = result.detected;
     const float score = result.detect_score;
@@ -108,6 +108,31 @@ void ObjectTracker::RecheckTurn(const RgbdFrame& frame, TrackResult& result) {
     result.detect_score = score;
     result.turned = true;
   }
+}
+
+// Depth sees a turn about the model's z axis from a view when the view's samples, turned by
+// a recheck step either way, leave the surface (a mug's handle in view); a surface of
+// revolution maps onto itself. Worked out once per view, when first needed.
+bool ObjectTracker::TurnVisible(std::size_t view) {
+  if (turn_visible_.empty()) turn_visible_.assign(model_->n_views(), -1);
+  if (turn_visible_[view] < 0) {
+    const float step_rad = params_.recheck_step_deg * 3.14159265F / 180.0F;
+    // (The distance field holds the distance from each cell's centre: a point on the surface
+    // reads up to half a cell's diagonal.)
+    const float off_surface_m = params_.turn_off_surface_ratio * model_->diameter_m + 0.87F * model_->surface_distance_cell_m;
+    const std::uint32_t begin = model_->view_start[view];
+    const std::uint32_t end = model_->view_start[view + 1];
+    int n_off = 0;
+    for (const float turn_rad : {step_rad, -step_rad}) {
+      const Eigen::Matrix3f turn = Eigen::AngleAxisf(turn_rad, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+      for (std::uint32_t i = begin; i < end; ++i) {
+        n_off += model_->SurfaceDistanceM(turn * model_->points_model[model_->view_points[i]]) > off_surface_m ? 1 : 0;
+      }
+    }
+    const auto n_turned = static_cast<float>(2 * (end - begin));
+    turn_visible_[view] = n_turned > 0.0F && static_cast<float>(n_off) >= params_.turn_visible_share * n_turned ? 1 : 0;
+  }
+  return turn_visible_[view] == 1;
 }
 
 std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const std::optional<Plane>& ground_camera) {
@@ -177,10 +202,14 @@ TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Pl
     frames_since_recheck_ = 0;
     RecheckTurn(frame, result);
   }
-  result.ambiguous = ambiguous_;
   if (result.valid) {
     if (!result.detected && !result.turned) {
       const auto dt_s = static_cast<float>(frame.timestamp_s - last_timestamp_s_);
+      // Right after a detection or a turn test, or faster than an object is turned: ICP
+      // corrected the last pose, it did not follow a motion.
+      const float turn_rad = LogSO3(result.camera_T_model.linear() * last_camera_T_model_.linear().transpose()).norm();
+      result.jumped = last_pose_jumped_ ||
+                      turn_rad > params_.max_angular_speed_rad_s * std::max(dt_s, 0.0F) + params_.jump_margin_rad;
       if (dt_s > 0.0F) {
         // Of the centre, and the turn about it, smoothed over frames: ICP's frame-to-frame
         // jitter (large about an axis the depth cannot see, a mug's with its handle hidden)
@@ -201,6 +230,7 @@ TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Pl
     last_camera_T_model_ = result.camera_T_model;
     last_timestamp_s_ = frame.timestamp_s;
   }
+  last_pose_jumped_ = result.valid && (result.detected || result.turned);
   result.state = state_;
   result.time_s = SecondsSince(start);
   return result;

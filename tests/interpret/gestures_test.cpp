@@ -186,6 +186,25 @@ TEST(GesturesTest, AnObjectBackAfterAGapStartsAfreshWithoutABurst) {
   EXPECT_TRUE(Interpret(poses, {}, [](std::size_t i) { return i < 30 || i >= 90; }).empty());
 }
 
+TEST(GesturesTest, AJumpDiscardsThePartStepTurnedBeforeIt) {
+  // 10° turned, then a corrected (jumped) pose, then 10° more: 20° in all, but the first 10°
+  // came before the correction and are not trusted, so no 15° step is complete.
+  const std::vector<Pose> poses = Script({{0.0}, {0.5}, {1.0, 10.0F}, {1.5, 10.0F}, {2.0, 20.0F}, {3.0, 20.0F}});
+  for (const bool jump : {false, true}) {
+    GestureInterpreter interpreter(GestureParams{}, kCentreModel);
+    std::size_t n_rotate = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      GestureInput input;
+      input.timestamp_s = static_cast<double>(i) / kRateHz;
+      input.camera_T_model = poses[i];
+      input.ground_camera = Table();
+      input.pose_jumped = jump && i == 45;  // 1.5 s: between the two turns
+      for (const GestureEvent& e : interpreter.Update(input)) n_rotate += e.type == GestureType::kRotate ? 1 : 0;
+    }
+    EXPECT_EQ(n_rotate, jump ? 0U : 1U) << (jump ? "with" : "without") << " the jump";
+  }
+}
+
 TEST(GesturesTest, AmbiguousTurnsAreNotCounted) {
   const std::vector<Pose> poses = Script({{0.0}, {0.5}, {2.5, 90.0F}, {3.5, 90.0F}});
   GestureInterpreter interpreter(GestureParams{}, kCentreModel);
@@ -287,6 +306,27 @@ TEST_F(ActionMapTest, BadFilesAreOneLineErrorsNamingTheField) {
   EXPECT_NE(error_of(R"({"format": "touchtrack-actions", "version": 1, "actions": [
       {"gesture": "tilt", "zone": "z", "action": "a"}]})").find("zone: only"),
             std::string::npos);
+}
+
+// Found by fuzz/action_map_fuzzer: a format that is not a string escaped as nlohmann's
+// type_error, a number past double's range as its out_of_range, and a version past int's
+// range was truncated (4294967297 read as 1).
+TEST_F(ActionMapTest, FuzzedHeadersAreErrorsNotOtherExceptions) {
+  for (const std::string& text : {std::string(R"({"format": 1, "version": 1, "actions": []})"),
+                                  std::string(R"({"format": "touchtrack-actions", "version": 11e308, "actions": []})"),
+                                  std::string(R"({"format": "touchtrack-actions", "version": 1, "actions": [-1e400]})"),
+                                  std::string(R"({"format": null, "version": 1, "actions": []})"),
+                                  std::string(R"({"format": ["touchtrack-actions"], "version": 1, "actions": []})"),
+                                  std::string(R"({"format": "touchtrack-actions", "version": 4294967297, "actions": []})"),
+                                  std::string(R"({"format": "touchtrack-actions", "version": 18446744073709551615, "actions": []})"),
+                                  std::string(R"({"format": "touchtrack-actions", "version": -4294967295, "actions": []})")}) {
+    EXPECT_THROW((void)ActionMap::Read(Write(text)), Error) << text;
+  }
+  try {
+    (void)ActionMap::Read(Write(R"({"format": "touchtrack-actions", "version": 4294967297, "actions": []})"));
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("version: 4294967297 is not supported"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

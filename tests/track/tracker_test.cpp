@@ -19,36 +19,10 @@
 #include "touchtrack/sim/stress_scenarios.h"
 #include "touchtrack/sim/track_study.h"
 
+#include "scenario_frames.h"
+
 namespace touchtrack {
 namespace {
-
-// Frames of one scene of a scenario through the full sensor model, one at a time.
-class ScenarioFrames {
- public:
-  ScenarioFrames(const Scenario& scenario, std::uint64_t seed)
-      : scenario_(scenario),
-        simulator_(CameraIntrinsics::KinectV1(), RenderParams{}, scenario.SensorFor(0, WithSeed(seed))) {}
-
-  [[nodiscard]] int size() const { return scenario_.scenes().front().n_frames; }
-  const RgbdFrame& Frame(int i) {
-    scenario_.Frame(0, i, world_);
-    if (world_.light_camera_m) simulator_.set_light_camera_m(*world_.light_camera_m);
-    simulator_.SimulateInto(world_.objects, world_.planes, i, world_.timestamp_s, frame_);
-    return frame_;
-  }
-  [[nodiscard]] const ScenarioFrame& world() const { return world_; }
-
- private:
-  static KinectSensorParams WithSeed(std::uint64_t seed) {
-    KinectSensorParams sensor;
-    sensor.seed = seed;
-    return sensor;
-  }
-  const Scenario& scenario_;
-  FrameSimulator simulator_;
-  ScenarioFrame world_;
-  RgbdFrame frame_;
-};
 
 const PreparedModel& MugModel() {
   static const PreparedModel model = Prepare(MakeMug());
@@ -65,7 +39,7 @@ TEST(TrackerTest, FollowsTheMugAlongTheThesisTrackWithinMillimetres) {
   study.n_directions = 1;
   study.laps = 0.25F;  // about 160 frames
   const TrackStudyScenario scenario({ScenarioModel{1, "mug", MakeMug()}}, study);
-  ScenarioFrames frames(scenario, 7);
+  testing::ScenarioFrames frames(scenario, 7);
   Pipeline pipeline({{&MugModel(), "mug"}}, PipelineParams{});
   int n_valid = 0;
   int n_tracking = 0;
@@ -106,7 +80,7 @@ TEST(TrackerTest, TheThesisTrackerFollowsWithCentimetreErrorsOursWithMillimetres
   const TrackStudyScenario scenario({ScenarioModel{1, "mug", MakeMug()}}, study);
   double mean_error_m[2] = {0.0, 0.0};
   for (const TrackerKind kind : {TrackerKind::kDefault, TrackerKind::kThesis}) {
-    ScenarioFrames frames(scenario, 5);
+    testing::ScenarioFrames frames(scenario, 5);
     PipelineParams params;
     params.tracker_kind = kind;
     Pipeline pipeline({{&MugModel(), "mug"}}, params);
@@ -132,7 +106,7 @@ TEST(TrackerTest, FindsTheObjectAgainWithinASecondOfItsReturn) {
   StressParams stress;
   stress.n_frames = 240;
   const std::unique_ptr<Scenario> scenario = MakeStressScenario(StressKind::kLeaveView, ScenarioModel{1, "mug", MakeMug()}, stress);
-  ScenarioFrames frames(*scenario, 3);
+  testing::ScenarioFrames frames(*scenario, 3);
   ObjectTracker tracker(MugModel(), TrackerParams{}, IcpParams{}, DetectParams{});
   const CameraIntrinsics intrinsics = CameraIntrinsics::KinectV1();
   bool was_out = false;
@@ -162,6 +136,34 @@ TEST(TrackerTest, FindsTheObjectAgainWithinASecondOfItsReturn) {
   EXPECT_TRUE(lost_while_out);
   ASSERT_GE(recovered_after, 0) << "never found again";
   EXPECT_LE(recovered_after, 30);  // 1 s at 30 Hz
+}
+
+TEST(TrackerTest, TheTurnIsAmbiguousOnlyWhileTheHandleIsHidden) {
+  // The mug still on the table, its handle (+x) to the side, then turned away behind it.
+  for (const float yaw_deg : {0.0F, 90.0F}) {
+    StaticSceneParams params;
+    params.yaw_deg = yaw_deg;
+    params.n_frames = 3;
+    const Mesh mug = MakeMug();
+    const StaticScene scene = MakeStaticScene(mug, params);
+    const Eigen::Vector3f camera_model = scene.camera_T_model.inverse().translation();
+    const float handle_from_camera_deg = std::acos(camera_model.head<2>().normalized().x()) * 180.0F / 3.14159265F;
+    FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+    Pipeline pipeline({{&MugModel(), "mug"}}, PipelineParams{});
+    pipeline.StartTracking(1, scene.camera_T_model, 0.0);
+    for (int i = 0; i < params.n_frames; ++i) {
+      const TrackResult track =
+          pipeline.Process(simulator.Simulate({SceneObject{&mug, scene.camera_T_model, Rgb8{}, 1}}, {scene.table}, i, i / 30.0))
+              .objects.front()
+              .track;
+      ASSERT_TRUE(track.valid);
+      // (Hidden, only the first frame is checked: from there on ICP may spin the mug about
+      // its axis, which depth does not see, and the handle with it.)
+      if (i > 0 && handle_from_camera_deg > 150.0F) continue;
+      EXPECT_EQ(track.ambiguous, handle_from_camera_deg > 150.0F)
+          << "yaw " << yaw_deg << "°: the handle " << handle_from_camera_deg << "° from the camera's direction";
+    }
+  }
 }
 
 TEST(PipelineTest, TracksTwoObjectsInOneSceneEachWithItsOwnId) {

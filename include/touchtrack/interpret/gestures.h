@@ -37,7 +37,8 @@ struct GestureParams {
   float angle_hysteresis_deg = 10.0F; // and end this much below where they fired
   float lift_height_m = 0.03F;      // lifted: the object's centre this far above where it stood
   float height_hysteresis_m = 0.01F;  // put down again below lift_height_m − this
-  float move_distance_m = 0.05F;    // one move event per this much travel of the upright object along the ground
+  float move_distance_m = 0.05F;    // one move event per this much travel along the ground of the object standing
+                                    //   (its up axis within angle_tolerance_deg of vertical)
   int point_axis = 0;               // model axis that points (0 x, 1 y, 2 z)
   float point_step_deg = 15.0F;     // a point event when that axis, lifted, turns this far from the last one
   float time_to_live_s = 0.25F;     // a condition must hold this long before its gesture fires
@@ -100,7 +101,8 @@ struct GestureInput {
   double timestamp_s = 0.0;
   std::optional<Pose> camera_T_model;          // none: not tracked this frame
   bool turn_ambiguous = false;                 // the tracker cannot see the turn about a symmetry axis
-  bool pose_jumped = false;                    // the pose came from the detector or a turn re-check, not from
+  bool pose_jumped = false;                    // the pose came from the detector or a turn re-check, or was corrected
+                                               //   (TrackResult::jumped), not from
                                                //   following: its change since the last frame is not motion
   std::optional<Plane> ground_camera;          // the supporting plane, when known
   const std::vector<TouchEvent>* touch_events = nullptr;

@@ -45,7 +45,8 @@ struct TrackerParams {
   float max_rms_m = 0.006F;             // point-to-plane RMS above this: lost
   bool predict = true;                  // constant-velocity prediction of the next pose
   float max_speed_m_per_s = 3.0F;       // faster predicted motion is not trusted (prediction dropped)
-  float max_angular_speed_rad_s = 3.0F; // the predicted turn rate is capped here
+  float max_angular_speed_rad_s = 3.0F; // the predicted turn rate is capped here; a faster turn is a correction
+  float jump_margin_rad = 0.05F;        //   (a jump, not motion) when faster by more than this
   float velocity_smoothing = 0.6F;      // share of the previous velocity kept when a new one is measured
   int lost_frames_before_global = 5;    // frames of re-detection near the last pose before searching everywhere
   float near_radius_ratio = 1.5F;       // the crop for re-detection near the last pose: this × diameter around it
@@ -53,6 +54,9 @@ struct TrackerParams {
   int recheck_interval_frames = 10;     // while tracking, try turns about the model's z axis this often (0: never)
   float recheck_step_deg = 30.0F;       //   in these steps (a mug's handle: the turn depth sees only with it)
   float recheck_min_gain = 0.03F;       //   and take the best turn when its quality is higher by this
+  float recheck_max_tip_deg = 10.0F;    //   among turns whose ICP kept the z axis within this
+  float turn_visible_share = 0.03F;     // the turn about z is visible from a view when this share of what it sees,
+  float turn_off_surface_ratio = 0.02F; //   turned by a recheck step, lies this × diameter off the surface
 
   template <class Visitor>
   void VisitFields(Visitor& v) {
@@ -63,7 +67,10 @@ struct TrackerParams {
     v("max_speed_m_per_s", max_speed_m_per_s, ParamRange{0.0, 100.0},
       "a predicted speed above this is not trusted (the last pose is used)");
     v("max_angular_speed_rad_s", max_angular_speed_rad_s, ParamRange{0.0, 100.0},
-      "the predicted turn rate is capped at this (a hand turns an object at a few rad/s)");
+      "the predicted turn rate is capped at this (a hand turns an object at a few rad/s); a faster turn from frame "
+      "to frame is ICP correcting the pose, not motion");
+    v("jump_margin_rad", jump_margin_rad, ParamRange{0.0, 3.15},
+      "a frame-to-frame turn counts as a jump when it exceeds max_angular_speed_rad_s by more than this");
     v("velocity_smoothing", velocity_smoothing, ParamRange{0.0, 0.99},
       "share of the previous velocity kept when a new one is measured: higher is steadier, lags more");
     v("lost_frames_before_global", lost_frames_before_global, ParamRange{0, 100000},
@@ -74,7 +81,14 @@ struct TrackerParams {
       "while tracking, every this many frames, test turns about the model's z axis (0: never)");
     v("recheck_step_deg", recheck_step_deg, ParamRange{1.0, 180.0}, "step of those turns");
     v("recheck_min_gain", recheck_min_gain, ParamRange{0.0, 1.0},
-      "a turn replaces the pose when its quality is higher by this; none is: the turn is ambiguous");
+      "a turn replaces the pose when its quality is higher by this");
+    v("recheck_max_tip_deg", recheck_max_tip_deg, ParamRange{0.0, 180.0},
+      "a tested turn counts only when its ICP kept the model's z axis within this of where it was");
+    v("turn_visible_share", turn_visible_share, ParamRange{0.0, 1.0},
+      "the turn about z counts as visible (not ambiguous) from a view when this share of its samples leaves the "
+      "surface turned by a recheck step");
+    v("turn_off_surface_ratio", turn_off_surface_ratio, ParamRange{0.0, 1.0},
+      "off the surface: this far from it, × the model's diameter");
     v("detect_interval_frames", detect_interval_frames, ParamRange{1, 100000},
       "while not tracking, run the detector every this many frames (it costs tens of ms)");
   }
@@ -90,8 +104,10 @@ struct TrackResult {
   int n_occluded = 0;         // template points behind an occluder (a hand)
   int icp_iterations = 0;
   bool detected = false;      // the pose came from the detector this frame
-  bool ambiguous = false;     // the last turn test found the turn about the z axis undetermined (handle hidden)
+  bool ambiguous = false;     // depth cannot see the turn about the model's z axis from here (a mug's handle hidden)
   bool turned = false;        // the turn test replaced the pose this frame
+  bool jumped = false;        // the pose was corrected, not followed: the frame after a detection or a turn test,
+                              //   or a turn faster than max_angular_speed_rad_s allows
   float detect_score = 0.0F;  // its score, when detected
   double time_s = 0.0;        // this object's work in this frame
 };
@@ -123,6 +139,7 @@ class ObjectTracker final : public Tracker {
   [[nodiscard]] TrackResult Follow(const RgbdFrame& frame);
   [[nodiscard]] TrackResult FollowFrom(const RgbdFrame& frame, const Pose& camera_T_model_start);
   void RecheckTurn(const RgbdFrame& frame, TrackResult& result);
+  [[nodiscard]] bool TurnVisible(std::size_t view);
   [[nodiscard]] std::optional<DetectInstance> Find(const RgbdFrame& frame, const std::optional<Plane>& ground_camera);
   [[nodiscard]] Pose Predicted(double timestamp_s) const;
 
@@ -140,7 +157,8 @@ class ObjectTracker final : public Tracker {
   int frames_since_detect_ = 0;
   int frames_since_recheck_ = 0;
   std::vector<std::uint32_t> template_subset_;  // the view's samples, reused from frame to frame
-  bool ambiguous_ = false;
+  bool last_pose_jumped_ = false;  // the last frame's pose came from the detector or a turn test
+  std::vector<std::int8_t> turn_visible_;  // per view of the model: 1 the turn about z is visible, 0 not, −1 not yet known
 };
 
 }  // namespace touchtrack
