@@ -20,7 +20,10 @@ packages=(
   libeigen3-dev libnanoflann-dev libopencv-dev libassimp-dev nlohmann-json3-dev libcli11-dev
   zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
   liblo-dev liblo-tools libopenni2-dev libfreenect-dev
+  libcpp-httplib-dev chromium clang libclang-rt-14-dev
 )
+# The web viewer's page is built from npm packages (web/package-lock.json) with Node.js.
+command -v npm >/dev/null || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -36,6 +39,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   "${sudo_cmd[@]}" apt-get update -qq
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# three.js for the page and playwright-core for its browser test, as locked; again only
+# when the lock file changed.
+if [ ! -f web/node_modules/.package-lock.json ] || [ web/package-lock.json -nt web/node_modules/.package-lock.json ]; then
+  echo "setup.sh: installing the web viewer's npm packages (web/package-lock.json)"
+  (cd web && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 fi
 
 jobs=$(nproc)

@@ -37,4 +37,7 @@ void AddZonesCommand(CLI::App& app);
 // `touchtrack eval-touch --events E --truth T`: touch detection against touch ground truth (thesis chapter 5).
 void AddEvalTouchCommand(CLI::App& app);
 
+// `touchtrack view DIR`: the web viewer on a recording (replayed) or on eval results (plots).
+void AddViewCommand(CLI::App& app);
+
 }  // namespace touchtrack::app

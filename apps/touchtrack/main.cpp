@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   touchtrack::app::AddEvalCommand(app);
   touchtrack::app::AddZonesCommand(app);
   touchtrack::app::AddEvalTouchCommand(app);
+  touchtrack::app::AddViewCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -21,6 +21,7 @@
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/frame_source.h"
 #include "touchtrack/io/sequence.h"
+#include "touchtrack/live_source.h"
 #include "touchtrack/scenarios.h"
 #include "touchtrack/sim/simulated_source.h"
 #include "touchtrack/stop_signal.h"
@@ -78,19 +79,7 @@ class FrameQueue {
   bool closed_ = false;
 };
 
-std::unique_ptr<FrameSource> OpenSource(const Options& o) {
-  if (o.input.starts_with(kSimScheme)) {
-    const ScenarioEntry& entry = FindScenario(o.input.substr(kSimScheme.size()), "--input sim://");
-    RenderParams render;
-    KinectSensorParams sensor;
-    std::unique_ptr<Scenario> scenario = entry.build(o.scenario, render, sensor);
-    return std::make_unique<SimulatedSource>(std::move(scenario), 0, render, sensor, /*paced=*/true);
-  }
-  if (IsLiveCameraUri(o.input)) {
-    return OpenLiveCamera(o.input, o.calibration ? std::optional<std::filesystem::path>(*o.calibration) : std::nullopt);
-  }
-  throw Error("--input: '" + o.input + "' is not a live source; expected openni2://[DEVICE], freenect://[INDEX] or sim://SCENARIO");
-}
+std::unique_ptr<FrameSource> OpenSource(const Options& o) { return OpenLiveSource(o.input, o.calibration, o.scenario); }
 
 void Run(const Options& o) {
   const std::filesystem::path output(o.output);

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -26,6 +27,8 @@
 #include "touchtrack/io/sequence.h"
 #include "touchtrack/io/trajectory.h"
 #include "touchtrack/io/zone_file.h"
+#include "touchtrack/live_source.h"
+#include "touchtrack/live_viewer.h"
 #include "touchtrack/output/event_output.h"
 #include "touchtrack/model_argument.h"
 #include "touchtrack/object_options.h"
@@ -33,6 +36,7 @@
 #include "touchtrack/pipeline/pipeline.h"
 #include "touchtrack/scene/output_space.h"
 #include "touchtrack/stop_signal.h"
+#include "touchtrack/web/viewer_server.h"
 
 namespace touchtrack::app {
 namespace {
@@ -56,7 +60,15 @@ struct Options {
   std::optional<int> scene_id;
   CacheOptions cache;
   std::vector<std::string> settings;
+  std::string serve;        // [HOST:]PORT of the web viewer
+  bool no_wait = false;     // with --serve: search for the objects at once, not after Track
+  std::optional<std::string> calibration;  // live cameras
+  std::vector<std::string> sim_settings;   // sim:// scenario settings
 };
+
+#ifndef TOUCHTRACK_WEB_DIR
+#define TOUCHTRACK_WEB_DIR ""
+#endif
 
 // With several objects, object `name`'s own file beside `path`: "poses.txt" → "poses.mug.txt".
 std::filesystem::path PerObjectPath(const std::filesystem::path& path, const std::string& name, std::size_t n_objects) {
@@ -151,6 +163,20 @@ nlohmann::json FrameResultJson(const FrameResult& result, const std::vector<Zone
                           {"total", 1000.0 * result.timings.total_s}}}};
 }
 
+// The page's commands at the start of a frame: a plane, parameters, a fresh pipeline (which
+// detects again). True when the pipeline was replaced.
+bool ApplyViewerActions(const ViewerActions& actions, const std::vector<PipelineObject>& objects, PipelineParams& params,
+                        std::unique_ptr<Pipeline>& pipeline) {
+  if (actions.plane) {
+    params.ground_camera = *actions.plane;
+    pipeline->set_ground_camera(params.ground_camera);
+  }
+  if (!actions.settings.empty()) ApplyPageSettings(params, actions.settings, "set_params");
+  if (!actions.restart) return false;
+  pipeline = std::make_unique<Pipeline>(objects, params);
+  return true;
+}
+
 void Run(const Options& o) {
   PipelineParams params;
   PrepareParams prepare;
@@ -173,7 +199,15 @@ void Run(const Options& o) {
     throw Error("--init: '" + o.init + "' is not a start; expected detect (find the objects) or truth (the sequence's ground truth)");
   }
 
-  const std::unique_ptr<SequenceReader> reader = OpenSequence(o.input);
+  // A sequence on disk (read ahead by a FramePrefetcher) or a live source (its newest frame).
+  std::unique_ptr<SequenceReader> reader;
+  std::unique_ptr<LatestFrameSource> live;
+  if (IsLiveSourceUri(o.input)) {
+    if (o.init == "truth") throw Error("--init truth: a live source (" + o.input + ") has no ground truth; expected a sequence folder");
+    live = std::make_unique<LatestFrameSource>(OpenLiveSource(o.input, o.calibration, ScenarioOptions{o.models, o.sim_settings}));
+  } else {
+    reader = OpenSequence(o.input);
+  }
   std::ofstream json_file;
   if (!o.out.empty()) {
     json_file.open(o.out, std::ios::binary | std::ios::trunc);
@@ -197,7 +231,7 @@ void Run(const Options& o) {
     }
     objects.push_back({&prepared[i], models[i].name, &models[i].mesh, i < o.zones.size() ? &zones[i] : nullptr, color});
   }
-  Pipeline pipeline(objects, params);
+  auto pipeline = std::make_unique<Pipeline>(objects, params);
   std::vector<Pose> last_camera_T_model(objects.size(), Pose::Identity());
   std::vector<const ZoneSet*> object_zones;
   for (const PipelineObject& object : objects) object_zones.push_back(object.zones);
@@ -221,7 +255,15 @@ void Run(const Options& o) {
     }
   };
 
-  const int scene_id = o.scene_id.value_or(TrailingNumber(reader->info().path.filename().string(), 0));
+  std::optional<LiveViewer> viewer;
+  if (!o.serve.empty()) {
+    ViewerServerParams server = ParseServeAddress(o.serve, "--serve");
+    server.web_dir = FindWebDir(TOUCHTRACK_WEB_DIR);
+    std::vector<ViewerObject> shown;
+    for (std::size_t i = 0; i < objects.size(); ++i) shown.push_back({static_cast<int>(i) + 1, objects[i].name, objects[i].mesh, objects[i].zones});
+    viewer.emplace(server, shown, params, !o.no_wait && o.init != "truth", space);
+  }
+  const int scene_id = o.scene_id.value_or(reader ? TrailingNumber(reader->info().path.filename().string(), 0) : 0);
   std::string csv = kBopResultsHeader;
   std::vector<std::vector<TumPose>> trajectories(objects.size());
   std::vector<std::size_t> n_tracking(objects.size(), 0);
@@ -230,7 +272,7 @@ void Run(const Options& o) {
   const auto start = std::chrono::steady_clock::now();
   auto last_progress = start;
 
-  const std::size_t n_frames = reader->size();
+  const std::size_t n_frames = reader ? reader->size() : SIZE_MAX;
   // Read before the prefetcher owns the reader.
   const std::vector<GroundTruthPose> truth = o.init == "truth" && n_frames > 0 ? reader->ObjectGroundTruth(0)
                                                                                : std::vector<GroundTruthPose>{};
@@ -239,11 +281,22 @@ void Run(const Options& o) {
   CameraIntrinsics last_intrinsics;
   std::size_t n_done = 0;
   const StopSignal stop;
-  FramePrefetcher frames(*reader);  // decodes the next frames on a background thread
+  std::optional<FramePrefetcher> prefetched;  // decodes the next frames on a background thread
+  if (reader) prefetched.emplace(*reader);
   for (std::size_t position = 0; position < n_frames && !stop.requested(); ++position) {
-    const std::optional<RgbdFrame> next = frames.Next();
+    const std::optional<RgbdFrame> next = prefetched ? prefetched->Next() : live->Next();
+    if (prefetched) {
+      for (const SkippedFrame& skipped : prefetched->TakeSkipped()) write_line(SkippedFrameJsonLine(skipped) + "\n");
+    }
     if (!next) break;
     const RgbdFrame& frame = *next;
+    if (viewer && ApplyViewerActions(viewer->TakeActions(), objects, params, pipeline)) {
+      last_camera_T_model.assign(objects.size(), Pose::Identity());
+    }
+    if (viewer && viewer->waiting()) {  // the thesis' workflow: the scene is shown until Track
+      viewer->Publish(frame, nullptr, object_zones, params.ground_camera, "clicked");
+      continue;
+    }
     if (position == 0 && o.init == "truth") {
       for (std::size_t i = 0; i < objects.size(); ++i) {
         const int obj_id = TrailingNumber(models[i].name, static_cast<int>(i) + 1);
@@ -251,19 +304,24 @@ void Run(const Options& o) {
         if (found == truth.end()) {
           throw FileError(o.input, "has no ground truth of obj_id " + std::to_string(obj_id) + " in its first frame for --init truth");
         }
-        pipeline.StartTracking(static_cast<int>(i) + 1, found->camera_T_model, frame.timestamp_s);
+        pipeline->StartTracking(static_cast<int>(i) + 1, found->camera_T_model, frame.timestamp_s);
       }
     }
     if (plane.kind == PlaneChoice::Kind::kPixels && position == 0) {
-      pipeline.set_ground_camera(PlaneFromPixels(frame, plane.pixels, pixel_params));
+      params.ground_camera = PlaneFromPixels(frame, plane.pixels, pixel_params);
+      pipeline->set_ground_camera(params.ground_camera);
     }
-    const FrameResult result = pipeline.Process(frame);
+    const FrameResult result = pipeline->Process(frame);
     frame_ms.push_back(1000.0 * result.timings.total_s);
     for (const ObjectTrack& object : result.objects) {
       if (object.track.valid) last_camera_T_model[static_cast<std::size_t>(object.id - 1)] = object.track.camera_T_model;
     }
     write_line(FrameResultJson(result, zones, last_camera_T_model, space).dump() + "\n");
     emit(result, frame.intrinsics);
+    if (viewer) {
+      viewer->Publish(frame, &result, object_zones, result.has_ground_plane ? std::optional<Plane>(result.ground_camera) : params.ground_camera,
+                      params.ground_camera ? "clicked" : "fitted");
+    }
     last_timestamp_s = frame.timestamp_s;
     last_frame_index = frame.frame_index;
     last_intrinsics = frame.intrinsics;
@@ -280,16 +338,22 @@ void Run(const Options& o) {
     if (progress && (now - last_progress > std::chrono::milliseconds(500) || position + 1 == n_frames)) {
       last_progress = now;
       const double seconds = std::chrono::duration<double>(now - start).count();
-      std::fprintf(stderr, "\rframe %zu/%zu  %.1f fps  %s   ", position + 1, n_frames,
+      std::fprintf(stderr, "\rframe %zu/%zu  %.1f fps  %s   ", position + 1, reader ? n_frames : position + 1,
                    static_cast<double>(position + 1) / std::max(seconds, 1e-9),
                    std::string(TrackStateName(result.objects.front().track.state)).c_str());
     }
   }
   if (progress) std::fputc('\n', stderr);
   if (n_frames == 0) throw FileError(o.input, "has no frames");
-  if (stop.requested()) std::fprintf(stderr, "touchtrack: stopped after %zu of %zu frames; the outputs hold them all\n", n_done, n_frames);
+  if (viewer && !stop.requested()) {
+    std::fprintf(stderr, "touchtrack: the input has ended; the viewer stays up until Ctrl-C\n");
+    while (!stop.requested()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (viewer) viewer->PrintSummary();
+  if (stop.requested() && reader) std::fprintf(stderr, "touchtrack: stopped after %zu of %zu frames; the outputs hold them all\n", n_done, n_frames);
+  if (stop.requested() && !reader) std::fprintf(stderr, "touchtrack: stopped after %zu frames; the outputs hold them all\n", n_done);
   // Touches still held when the sequence ends get their touch_up, in a line of their own.
-  const std::vector<ObjectTrack> finished = pipeline.FinishTouches(last_timestamp_s);
+  const std::vector<ObjectTrack> finished = pipeline->FinishTouches(last_timestamp_s);
   if (!finished.empty()) {
     nlohmann::json events = nlohmann::json::array();
     for (const ObjectTrack& object : finished) {
@@ -329,7 +393,16 @@ void AddTrackCommand(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* track = app.add_subcommand("track", "Follow objects through a sequence: pose, state and quality per frame");
   track->add_option("--model", o->models, "mug, duck or a model file; repeat for several objects (ids 1, 2, …)")->required();
-  track->add_option("--input", o->input, "a BOP scene folder or a TUM sequence folder")->required();
+  track->add_option("--input", o->input,
+                    "a BOP scene folder, a TUM sequence folder, or a live source: openni2://[DEVICE], freenect://[INDEX], "
+                    "sim://SCENARIO (a simulated camera of --model's objects)")
+      ->required();
+  track->add_option("--serve", o->serve,
+                    "serve the web viewer on [HOST:]PORT (default host 127.0.0.1; port 0: any free one, printed): the scene, "
+                    "the model at its pose, three clicks for the ground plane, Track, Detect again, parameters");
+  track->add_flag("--no-wait", o->no_wait, "with --serve: search for the objects at once instead of waiting for Track");
+  track->add_option("--calibration", o->calibration, "live cameras: a camera.json (fx, fy, cx, cy, width, height) replacing the device's intrinsics");
+  track->add_option("--sim-set", o->sim_settings, "sim:// only: stage.name=value of the scenario, sim.render or sim.kinect");
   track->add_option("--plane", o->plane, "the ground plane: auto (fitted), none, or three pixels of the first frame x1,y1,x2,y2,x3,y3")
       ->default_str("auto");
   track->add_option("--out", o->out, "write the JSON lines to this file (default: standard output)");
