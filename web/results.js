@@ -65,11 +65,15 @@ function showRun(parent, run, index) {
 }
 
 function showRotationPerRun(parent, runs) {
-  // The eval report holds summaries, not per-frame errors: the rotation error of each run, in order.
-  lineChart(addCanvas(parent, 'plot-rotation-runs'), 'Rotation error per run', 'run', 'angle (°)', [
-    { name: 'mean', color: '#9467bd', points: runs.map((run, i) => [i + 1, run.report.angle_deg.mean_abs]) },
-    { name: 'max', color: '#8c564b', points: runs.map((run, i) => [i + 1, run.report.angle_deg.max_abs]) },
-  ]);
+  // The rotation error over time of every run (eval --json: rotation_error_over_time), the
+  // time from each run's first sample.
+  const colors = ['#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
+  lineChart(addCanvas(parent, 'plot-rotation-runs'), 'Rotation error over time, per run', 'time (s)', 'angle (°)',
+    runs.map((run, i) => {
+      const rows = run.report.rotation_error_over_time?.rows ?? [];
+      const t0 = rows.length > 0 ? rows[0][0] : 0;
+      return { name: run.file, color: colors[i % colors.length], points: rows.map(([t, angle]) => [t - t0, angle]) };
+    }));
 }
 
 function heatTable(parent, condition, id) {

@@ -206,6 +206,12 @@ void AddEvalCommand(CLI::App& app) {
                              {"theta_eq_4_2", StatsJson(summary.theta)},
                              {"angle_deg", StatsJson(summary.angle_deg)}};
     if (alignment) report["alignment_rms_residual_mm"] = alignment->rms_residual;
+    // The rotation error of every matched sample, for plots over time (the viewer's results page).
+    nlohmann::json over_time = nlohmann::json::array();
+    for (std::size_t i = 0; i < matched.truth.size(); ++i) {
+      over_time.push_back({matched.timestamps_s[i], RotationErrorDeg(matched.estimate[i].linear(), matched.truth[i].linear())});
+    }
+    report["rotation_error_over_time"] = {{"columns", {"timestamp_s", "angle_deg"}}, {"rows", std::move(over_time)}};
     if (!o->model.empty()) {
       const Mesh mesh = LoadModelArgument(o->model).mesh;
       std::vector<Eigen::Vector3d> points_mm;

@@ -93,6 +93,19 @@ TEST_F(EvalCliTest, ErrorAgainstDistanceAndAngularSpeedAsJsonAndSvg) {
     }
     EXPECT_EQ(n, report["n_matched"].get<std::size_t>()) << curve;
   }
+  // Every matched sample's rotation error over time, in time order; its largest is the
+  // summary's maximum (an offset only: hardly any turn).
+  const nlohmann::json& over_time = report["rotation_error_over_time"]["rows"];
+  ASSERT_EQ(over_time.size(), report["n_matched"].get<std::size_t>());
+  double largest_deg = 0.0;
+  for (std::size_t i = 0; i < over_time.size(); ++i) {
+    largest_deg = std::max(largest_deg, over_time[i][1].get<double>());
+    if (i > 0) {
+      EXPECT_GT(over_time[i][0].get<double>(), over_time[i - 1][0].get<double>());
+    }
+  }
+  EXPECT_NEAR(largest_deg, report["angle_deg"]["max_abs"].get<double>(), 1e-9);
+  EXPECT_LT(largest_deg, 0.1);
   // The mug 0.6-1.2 m away: the distance bins span that.
   EXPECT_GT(report["vs_distance_mm"][0]["low"].get<double>(), 500.0);
   EXPECT_LT(report["vs_distance_mm"][3]["high"].get<double>(), 1400.0);
