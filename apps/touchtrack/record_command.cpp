@@ -29,8 +29,6 @@
 namespace touchtrack::app {
 namespace {
 
-constexpr std::string_view kSimScheme = "sim://";
-
 struct Options {
   std::string input;
   std::string output;
