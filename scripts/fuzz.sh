@@ -8,7 +8,8 @@
 #   scripts/fuzz.sh [SECONDS] [TARGET...]     TARGET: ply, stl, ..., as fuzz/<TARGET>_fuzzer.cpp
 #
 # The build is -O1 with line tables and assertions on (no NDEBUG): assertion failures are findings.
-# Environment: FUZZ_BUILD_JOBS (default 1), FUZZ_SKIP_BUILD=1 (use the build as it is),
+# Environment: FUZZ_SEED (libFuzzer's -seed, default 1: the same mutations every run),
+# FUZZ_BUILD_JOBS (default 1), FUZZ_SKIP_BUILD=1 (use the build as it is),
 # CXX (default clang++), FUZZ_BUILD_DIR (default build/fuzz).
 set -euo pipefail
 
@@ -59,7 +60,7 @@ for target in "${targets[@]}"; do
   rm -rf "$work"
   mkdir -p "$work/corpus"
   if [[ -d "$repo/fuzz/corpus/$target" ]]; then cp -R "$repo/fuzz/corpus/$target/." "$work/corpus/"; fi
-  options=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048
+  options=(-seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048
            -print_final_stats=1 -artifact_prefix="$build/crashes/$target-")
   if [[ -f "$repo/fuzz/$target.dict" ]]; then options+=(-dict="$repo/fuzz/$target.dict"); fi
   log="$work/fuzz.log"
