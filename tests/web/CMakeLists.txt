@@ -2,7 +2,7 @@
 # browser (viewer.test.mjs: playwright-core from web/node_modules driving Debian's Chromium).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB_CLIENT REQUIRED IMPORTED_TARGET cpp-httplib)
-touchtrack_add_test(web_tests SOURCES viewer_server_test.cpp
+touchtrack_add_test(web_tests SOURCES viewer_server_test.cpp LABELS web
                     DEPS touchtrack::web touchtrack::core PkgConfig::HTTPLIB_CLIENT nlohmann_json::nlohmann_json)
 
 # Skipped (exit code 77) when node, /usr/bin/chromium or web/node_modules is missing.
