@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "touchtrack/core/error.h"
+#include "easing.h"
 #include "touchtrack/sim/static_scene.h"
 
 namespace touchtrack {
@@ -18,11 +19,7 @@ namespace {
 
 constexpr float kDegToRad = std::numbers::pi_v<float> / 180.0F;
 
-// 0 → 1 over [0, 1], smooth (smoothstep): its peak speed is 1.5 times its mean.
-float Ease(float f) {
-  const float x = std::clamp(f, 0.0F, 1.0F);
-  return x * x * (3.0F - 2.0F * x);
-}
+using sim_detail::Ease;
 
 // How long after a movement ends its gesture may still come: the interpreter's time to live
 // and the tracker's settling.

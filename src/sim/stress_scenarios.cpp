@@ -11,6 +11,7 @@
 
 #include "touchtrack/core/camera_intrinsics.h"
 #include "touchtrack/core/error.h"
+#include "easing.h"
 #include "touchtrack/sim/hand_model.h"
 #include "touchtrack/sim/primitives.h"
 #include "touchtrack/sim/procedural_duck.h"
@@ -25,11 +26,7 @@ constexpr float kDegToRad = kPi / 180.0F;
 
 // 0 → 1 → 0 over [0, 1], smooth at both ends (sin²).
 float Window(float f) { return f <= 0.0F || f >= 1.0F ? 0.0F : std::pow(std::sin(kPi * f), 2.0F); }
-// 0 → 1 over [0, 1], smooth (smoothstep).
-float Ease(float f) {
-  const float x = std::clamp(f, 0.0F, 1.0F);
-  return x * x * (3.0F - 2.0F * x);
-}
+using sim_detail::Ease;
 
 // A prop on the table: its mesh (owned by the scenario), pose and colour.
 struct Prop {
