@@ -50,7 +50,7 @@ std::string StatsJson(const ViewerStreamStats& s) {
 
 // The SSE stream of one page: the latest snapshot at most every send_period, a stats event
 // each second, a comment to keep the connection alive while nothing is published.
-void StreamSnapshots(const std::shared_ptr<ViewerServer::State>& state, const std::function<ViewerStreamStats()>& stats,
+void StreamSnapshots(ViewerServer::State* state, const std::function<ViewerStreamStats()>& stats,
                      httplib::Response& res) {
   struct Cursor {
     std::uint64_t last_sequence = 0;
@@ -122,7 +122,7 @@ std::filesystem::path FindWebDir(const std::filesystem::path& built_in) {
   return dir;
 }
 
-ViewerServer::ViewerServer(const ViewerServerParams& params) : state_(std::make_shared<State>()), host_(params.host) {
+ViewerServer::ViewerServer(const ViewerServerParams& params) : state_(std::make_unique<State>()), host_(params.host) {
   std::signal(SIGPIPE, SIG_IGN);  // a page that goes away must not end the process
   State& s = *state_;
   s.send_period = std::chrono::duration<double>(1.0 / std::max(params.max_rate_hz, 0.1));
@@ -130,7 +130,10 @@ ViewerServer::ViewerServer(const ViewerServerParams& params) : state_(std::make_
       !s.http.set_mount_point("/", params.web_dir.string())) {
     throw FileError(params.web_dir, "cannot be served; expected the viewer's web folder");
   }
-  const std::shared_ptr<State> state = state_;
+  // The handlers run on the server's threads, which the destructor joins (listen_after_bind
+  // returns only after httplib's worker pool has finished) before State goes: a plain pointer
+  // is enough, where a shared_ptr held by State's own handlers would keep it alive for ever.
+  State* const state = state_.get();
   const auto stats = [this] { return this->stats(); };
   s.http.Get("/api/events", [state, stats](const httplib::Request&, httplib::Response& res) { StreamSnapshots(state, stats, res); });
   s.http.Get("/api/stats", [stats](const httplib::Request&, httplib::Response& res) {

@@ -339,54 +339,44 @@ TEST_F(FaultCliTest, AFullDiskWhileRecordingIsOneLineAndWhatWasWrittenStaysReada
 }
 
 TEST_F(FaultCliTest, AfterSigkillEveryCompleteLineOfTheOutputsParses) {
-  // 400 frames: the 8 simulated ones over and over (hard links), listed at 30 Hz.
-  const fs::path scene = dir_ / "long";
-  fs::create_directories(scene / "depth");
-  fs::create_directories(scene / "rgb");
-  const nlohmann::json cameras = nlohmann::json::parse(testing::ReadFile(shared_scene_ / "scene_camera.json"));
-  nlohmann::json long_cameras;
-  nlohmann::json long_frames;
-  for (int i = 0; i < 400; ++i) {
-    char from[32];
-    char to[32];
-    std::snprintf(from, sizeof from, "%06d.png", i % 8);
-    std::snprintf(to, sizeof to, "%06d.png", i);
-    fs::create_hard_link(shared_scene_ / "depth" / from, scene / "depth" / to);
-    fs::create_hard_link(shared_scene_ / "rgb" / from, scene / "rgb" / to);
-    long_cameras[std::to_string(i)] = cameras.at(std::to_string(i % 8));
-    long_frames[std::to_string(i)] = {{"timestamp_s", i / 30.0}};
-  }
-  std::ofstream(scene / "scene_camera.json") << long_cameras.dump();
-  std::ofstream(scene / "frames.json") << long_frames.dump();
-
+  // The scripted-gesture scene (11 gestures over its frames), killed once two gestures are in
+  // the event log: the log's lines are real events, not only its header.
   const fs::path out = dir_ / "t.jsonl";
   const fs::path events = dir_ / "e.jsonl";
-  const pid_t pid = Spawn({"track", "--model", "mug", "--no-cache", "--input", scene.string(), "--out", out.string(),
+  const pid_t pid = Spawn({"track", "--model", "mug", "--no-cache", "--input", "sim://gestures", "--out", out.string(),
                            "--events", events.string()},
                           dir_ / "run");
   ASSERT_GT(pid, 0);
-  const bool started = WaitFor([&] { return CompleteLines(out).size() >= 5 && !CompleteLines(events).empty(); },
-                               std::chrono::seconds(120));
+  const bool started = WaitFor([&] { return CompleteLines(out).size() >= 5 && CompleteLines(events).size() >= 3; },
+                               std::chrono::seconds(300));
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(started) << testing::ReadFile(dir_ / "run" / "err");
-  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "it finished before it was killed: make the sequence longer";
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "it finished before it was killed";
 
   const std::vector<std::string> lines = CompleteLines(out);
   ASSERT_GE(lines.size(), 5U);
-  EXPECT_LT(lines.size(), 400U);
+  // A live source: frames that come while the tracker is busy (a detection) are dropped.
+  int last_tracked = -1;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const nlohmann::json line = nlohmann::json::parse(lines[i], nullptr, /*allow_exceptions=*/false);
     ASSERT_FALSE(line.is_discarded()) << "line " << i + 1 << ": " << lines[i];
-    EXPECT_EQ(line.at("frame"), static_cast<int>(i));
+    EXPECT_GT(line.at("frame").get<int>(), last_tracked) << "line " << i + 1;
+    last_tracked = line.at("frame").get<int>();
   }
   const std::vector<std::string> event_lines = CompleteLines(events);
-  ASSERT_FALSE(event_lines.empty());
-  for (const std::string& line : event_lines) {
-    EXPECT_FALSE(nlohmann::json::parse(line, nullptr, false).is_discarded()) << line;
-  }
+  ASSERT_GE(event_lines.size(), 3U);
   EXPECT_EQ(nlohmann::json::parse(event_lines.front()).at("format"), "touchtrack-events");
+  int last_frame = -1;
+  for (std::size_t i = 1; i < event_lines.size(); ++i) {
+    const nlohmann::json event = nlohmann::json::parse(event_lines[i], nullptr, false);
+    ASSERT_FALSE(event.is_discarded()) << event_lines[i];
+    EXPECT_TRUE(event.at("gesture").is_string()) << event_lines[i];
+    EXPECT_GE(event.at("frame").get<int>(), last_frame) << event_lines[i];
+    EXPECT_LE(event.at("frame").get<int>(), last_tracked) << "an event of a frame whose line is not written";
+    last_frame = event.at("frame").get<int>();
+  }
 }
 
 }  // namespace

@@ -73,10 +73,10 @@ class ViewerServer {
   [[nodiscard]] std::vector<ViewerCommand> DrainCommands();
   [[nodiscard]] ViewerStreamStats stats() const;
 
-  struct State;  // opaque: the HTTP server, the latest snapshot, the queue (shared with its threads)
+  struct State;  // opaque: the HTTP server, the latest snapshot, the queue
 
  private:
-  std::shared_ptr<State> state_;
+  std::unique_ptr<State> state_;
   int port_ = 0;
   std::string host_;
 };
