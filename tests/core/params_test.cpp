@@ -53,6 +53,27 @@ TEST(ParamsTest, SetParamParsesAndStoresValues) {
   EXPECT_EQ(DescribeParams(params)[1].default_value, "12");
 }
 
+// 0.2 as float (0.2F) lies above the double 0.2: the range's printed bounds are accepted.
+struct BoundParams {
+  static constexpr std::string_view kStage = "test.bounds";
+  float ratio = 0.2F;
+  template <class Visitor>
+  void VisitFields(Visitor& v) {
+    v("ratio", ratio, ParamRange{0.1, 0.2}, "a ratio");
+  }
+};
+
+TEST(ParamsTest, AFloatAtItsRangesPrintedBoundIsAccepted) {
+  BoundParams params;
+  EXPECT_NO_THROW(CheckParamRanges(params));
+  SetParam(params, "ratio", "0.1", "--set");
+  EXPECT_FLOAT_EQ(params.ratio, 0.1F);
+  SetParam(params, "ratio", "0.2", "--set");
+  EXPECT_FLOAT_EQ(params.ratio, 0.2F);
+  EXPECT_THROW(SetParam(params, "ratio", "0.2001", "--set"), Error);
+  EXPECT_THROW(SetParam(params, "ratio", "0.0999", "--set"), Error);
+}
+
 TEST(ParamsTest, BadValuesAreErrorsNamingSourceFieldAndExpectation) {
   ExampleParams params;
   try {

@@ -102,6 +102,18 @@ bool ParseValue(std::string_view text, T& out) {
   }
 }
 
+// Whether `value` lies in `range`, NaN never. A float is compared with the bounds rounded to
+// float: the text "0.2" gives 0.2F, above the double 0.2 a range is written with.
+template <typename T>
+bool InRange(T value, const ParamRange& range) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return value >= static_cast<T>(range.min) && value <= static_cast<T>(range.max);
+  } else {
+    const auto as_double = static_cast<double>(value);
+    return as_double >= range.min && as_double <= range.max;
+  }
+}
+
 struct Describer {
   std::string stage;
   std::vector<ParamInfo>* out;
@@ -128,8 +140,7 @@ struct Setter {
       throw Error(where + ": '" + std::string(value) + "' is not a valid " + TypeName<T>() + " value");
     }
     if constexpr (!std::is_same_v<T, bool>) {
-      const auto as_double = static_cast<double>(parsed);
-      if (as_double < range.min || as_double > range.max) {
+      if (!InRange(parsed, range)) {
         throw Error(where + ": " + std::string(value) + " is out of range; expected a value in " +
                     RangeText(range));
       }
@@ -143,8 +154,7 @@ struct RangeChecker {
   template <typename T>
   void operator()(std::string_view name, T& field, ParamRange range, std::string_view) {
     if constexpr (!std::is_same_v<T, bool>) {
-      const auto value = static_cast<double>(field);
-      if (!(value >= range.min && value <= range.max)) {  // NaN too
+      if (!InRange(field, range)) {
         throw Error(std::string(stage) + "." + std::string(name) + ": " + ValueText(field) +
                     " is out of range; expected a value in " + RangeText(range));
       }
