@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -204,6 +205,9 @@ void Run(const Options& o) {
   std::unique_ptr<LatestFrameSource> live;
   if (IsLiveSourceUri(o.input)) {
     if (o.init == "truth") throw Error("--init truth: a live source (" + o.input + ") has no ground truth; expected a sequence folder");
+    if (params.tracker_kind == TrackerKind::kTruth) {
+      throw Error("--tracker truth: a live source (" + o.input + ") has no ground truth; expected a sequence folder");
+    }
     live = std::make_unique<LatestFrameSource>(OpenLiveSource(o.input, o.calibration, ScenarioOptions{o.models, o.sim_settings}));
   } else {
     reader = OpenSequence(o.input);
@@ -274,8 +278,29 @@ void Run(const Options& o) {
 
   const std::size_t n_frames = reader ? reader->size() : SIZE_MAX;
   // Read before the prefetcher owns the reader.
-  const std::vector<GroundTruthPose> truth = o.init == "truth" && n_frames > 0 ? reader->ObjectGroundTruth(0)
-                                                                               : std::vector<GroundTruthPose>{};
+  // The ground truth of the first frame (--init truth) or of every frame by its time (--tracker truth).
+  std::map<double, std::vector<GroundTruthPose>> truth_at_time_s;
+  if (reader && (o.init == "truth" || params.tracker_kind == TrackerKind::kTruth)) {
+    const std::size_t n_truth = params.tracker_kind == TrackerKind::kTruth ? n_frames : std::min<std::size_t>(n_frames, 1);
+    for (std::size_t i = 0; i < n_truth; ++i) truth_at_time_s[reader->TimestampS(i)] = reader->ObjectGroundTruth(i);
+  }
+  // Starts (or, for --tracker truth, sets) each object's pose from its ground truth at that
+  // time: the object whose obj_id is its model's trailing number (obj_000002.ply: 2), else its place.
+  const auto start_from_truth = [&](const RgbdFrame& frame, bool required) {
+    const auto at = truth_at_time_s.find(frame.timestamp_s);
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      const int obj_id = TrailingNumber(models[i].name, static_cast<int>(i) + 1);
+      const std::vector<GroundTruthPose> none;
+      const std::vector<GroundTruthPose>& truth = at == truth_at_time_s.end() ? none : at->second;
+      const auto found = std::find_if(truth.begin(), truth.end(), [obj_id](const GroundTruthPose& t) { return t.obj_id == obj_id; });
+      if (found != truth.end()) {
+        pipeline->StartTracking(static_cast<int>(i) + 1, found->camera_T_model, frame.timestamp_s);
+      } else if (required) {
+        throw FileError(o.input, "has no ground truth of obj_id " + std::to_string(obj_id) + " in its first frame for " +
+                                     (params.tracker_kind == TrackerKind::kTruth ? "--tracker truth" : "--init truth"));
+      }
+    }
+  };
   double last_timestamp_s = 0.0;
   std::int64_t last_frame_index = 0;
   CameraIntrinsics last_intrinsics;
@@ -297,15 +322,8 @@ void Run(const Options& o) {
       viewer->Publish(frame, nullptr, object_zones, params.ground_camera, "clicked");
       continue;
     }
-    if (position == 0 && o.init == "truth") {
-      for (std::size_t i = 0; i < objects.size(); ++i) {
-        const int obj_id = TrailingNumber(models[i].name, static_cast<int>(i) + 1);
-        const auto found = std::find_if(truth.begin(), truth.end(), [obj_id](const GroundTruthPose& t) { return t.obj_id == obj_id; });
-        if (found == truth.end()) {
-          throw FileError(o.input, "has no ground truth of obj_id " + std::to_string(obj_id) + " in its first frame for --init truth");
-        }
-        pipeline->StartTracking(static_cast<int>(i) + 1, found->camera_T_model, frame.timestamp_s);
-      }
+    if (params.tracker_kind == TrackerKind::kTruth || (position == 0 && o.init == "truth")) {
+      start_from_truth(frame, /*required=*/n_done == 0);
     }
     if (plane.kind == PlaneChoice::Kind::kPixels && position == 0) {
       params.ground_camera = PlaneFromPixels(frame, plane.pixels, pixel_params);
@@ -409,7 +427,7 @@ void AddTrackCommand(CLI::App& app) {
   track->add_option("--tum", o->tum, "write each object's trajectory (TUM: camera_T_model, metres; per object with several)");
   track->add_option("--bop-csv", o->bop_csv, "write every frame's poses in the BOP results format (score = quality)");
   track->add_option("--space", o->space, "output space of the JSON poses: thesis or opencv")->default_str("thesis");
-  track->add_option("--tracker", o->tracker, "default (ours) or thesis (the thesis' crop and point-to-point ICP)")
+  track->add_option("--tracker", o->tracker, "default (ours), thesis (the thesis' crop and point-to-point ICP) or truth (the sequence's ground-truth pose in every frame: touch and gestures measured apart from tracking)")
       ->default_str("default");
   track->add_option("--zones", o->zones,
                     "touch zones (a zone file) of the --model in the same position: touches on it are detected and "

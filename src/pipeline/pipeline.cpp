@@ -7,6 +7,7 @@
 
 #include "touchtrack/core/error.h"
 #include "touchtrack/scene/unproject.h"
+#include "touchtrack/track/known_pose_tracker.h"
 
 namespace touchtrack {
 namespace {
@@ -16,12 +17,20 @@ double Seconds(Clock::time_point from, Clock::time_point to) { return std::chron
 
 }  // namespace
 
-std::string_view TrackerKindName(TrackerKind kind) { return kind == TrackerKind::kThesis ? "thesis" : "default"; }
+std::string_view TrackerKindName(TrackerKind kind) {
+  switch (kind) {
+    case TrackerKind::kThesis: return "thesis";
+    case TrackerKind::kTruth: return "truth";
+    case TrackerKind::kDefault: break;
+  }
+  return "default";
+}
 
 TrackerKind ParseTrackerKind(std::string_view text, std::string_view flag) {
   if (text == "default") return TrackerKind::kDefault;
   if (text == "thesis") return TrackerKind::kThesis;
-  throw Error(std::string(flag) + ": '" + std::string(text) + "' is not a tracker; expected default or thesis");
+  if (text == "truth") return TrackerKind::kTruth;
+  throw Error(std::string(flag) + ": '" + std::string(text) + "' is not a tracker; expected default, thesis or truth");
 }
 
 Pipeline::Pipeline(std::vector<PipelineObject> objects, const PipelineParams& params)
@@ -33,6 +42,8 @@ Pipeline::Pipeline(std::vector<PipelineObject> objects, const PipelineParams& pa
     if (object.model == nullptr) throw Error("pipeline: object '" + object.name + "' has no prepared model");
     if (params_.tracker_kind == TrackerKind::kThesis) {
       trackers_.push_back(std::make_unique<ThesisTracker>(*object.model, params_.thesis, detect));
+    } else if (params_.tracker_kind == TrackerKind::kTruth) {
+      trackers_.push_back(std::make_unique<KnownPoseTracker>());
     } else {
       trackers_.push_back(std::make_unique<ObjectTracker>(*object.model, params_.tracker, params_.icp, detect));
     }

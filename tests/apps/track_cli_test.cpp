@@ -2,6 +2,7 @@
 // the TUM and BOP files, several objects, the start from the truth, the real visp-castle
 // sequence, and one-line errors for bad input.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -93,6 +94,55 @@ TEST_F(TrackCliTest, SeveralModelsEachGetAnIdAndStartFromTheTruth) {
   EXPECT_FALSE(last[1].at("valid").get<bool>());
   EXPECT_TRUE(fs::exists(dir_ / "poses.mug.txt"));
   EXPECT_TRUE(fs::exists(dir_ / "poses.duck.txt"));
+}
+
+TEST_F(TrackCliTest, TheTruthTrackerReportsEachFramesGroundTruthPose) {
+  // A moving mug (the track study's train, 11 frames): every BOP row is that frame's scene_gt pose.
+  const CommandRun simulated = Run("simulate track-study -o " + Quoted(dir_ / "data") +
+                                   " --object mug --set sim.track_study.laps=0.02 --set sim.track_study.n_orientations=1"
+                                   " --set sim.track_study.n_directions=1");
+  ASSERT_EQ(simulated.exit_code, 0) << simulated.err;
+  const fs::path scene = dir_ / "data" / "test" / "000001";
+  const CommandRun run = Run("track --model mug --tracker truth --no-cache --input " + Quoted(scene) + " --bop-csv " +
+                             Quoted(dir_ / "t.csv") + " --out " + Quoted(dir_ / "t.jsonl"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json truth = nlohmann::json::parse(testing::ReadFile(scene / "scene_gt.json"));
+  std::stringstream csv(testing::ReadFile(dir_ / "t.csv"));
+  std::string line;
+  std::getline(csv, line);  // the header
+  std::size_t n_rows = 0;
+  double first_x_mm = 0.0;
+  double last_x_mm = 0.0;
+  for (; std::getline(csv, line); ++n_rows) {
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream row(line);
+    int scene_id = 0;
+    int im_id = 0;
+    int obj_id = 0;
+    double score = 0.0;
+    row >> scene_id >> im_id >> obj_id >> score;
+    const nlohmann::json& gt = truth.at(std::to_string(im_id)).at(0);
+    for (int k = 0; k < 9; ++k) {
+      double r = 0.0;
+      row >> r;
+      EXPECT_NEAR(r, gt.at("cam_R_m2c")[k].get<double>(), 1e-6) << "frame " << im_id;
+    }
+    for (int k = 0; k < 3; ++k) {
+      double t = 0.0;
+      row >> t;
+      EXPECT_NEAR(t, gt.at("cam_t_m2c")[k].get<double>(), 1e-3) << "frame " << im_id;
+      if (k == 0) (n_rows == 0 ? first_x_mm : last_x_mm) = t;
+    }
+    EXPECT_EQ(obj_id, 1);
+    EXPECT_EQ(score, 1.0);
+  }
+  EXPECT_EQ(n_rows, truth.size());
+  EXPECT_GT(std::abs(last_x_mm - first_x_mm), 1.0) << "the mug should move";
+  for (const nlohmann::json& r : JsonLines(dir_ / "t.jsonl")) EXPECT_EQ(r["objects"][0].at("state"), "tracking") << r.dump();
+
+  const CommandRun live = Run("track --model mug --tracker truth --no-cache --input sim://static");
+  EXPECT_EQ(live.exit_code, 2);
+  EXPECT_EQ(live.err, "touchtrack: --tracker truth: a live source (sim://static) has no ground truth; expected a sequence folder\n");
 }
 
 TEST_F(TrackCliTest, BadInputIsOneLine) {

@@ -45,8 +45,9 @@ struct PipelineObject {
 enum class TrackerKind {
   kDefault,  // ObjectTracker: ours
   kThesis,   // ThesisTracker: the thesis' crop, normal-test template and point-to-point ICP
+  kTruth,    // KnownPoseTracker: the pose given by StartTracking before each frame (ground truth)
 };
-// "default" or "thesis"; Parse throws Error naming `flag` for anything else.
+// "default", "thesis" or "truth"; Parse throws Error naming `flag` for anything else.
 [[nodiscard]] std::string_view TrackerKindName(TrackerKind kind);
 [[nodiscard]] TrackerKind ParseTrackerKind(std::string_view text, std::string_view flag);
 
