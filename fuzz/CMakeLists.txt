@@ -41,6 +41,7 @@ touchtrack_add_fuzzer(trajectory DEPS touchtrack::io)
 touchtrack_add_fuzzer(bop_scene DEPS touchtrack::io)
 touchtrack_add_fuzzer(tum_sequence DEPS touchtrack::io)
 touchtrack_add_fuzzer(image DEPS touchtrack::io opencv_core opencv_imgcodecs)
+touchtrack_add_fuzzer(prepared_model DEPS touchtrack::detect)
 
 get_property(fuzzers GLOBAL PROPERTY TOUCHTRACK_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${fuzzers})
