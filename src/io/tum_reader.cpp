@@ -173,7 +173,9 @@ class TumSequenceReader final : public SequenceReader {
     } else {
       const TumPose& a = *(after - 1);
       const TumPose& b = *after;
-      const double alpha = (t - a.timestamp_s) / (b.timestamp_s - a.timestamp_s);
+      // Halved first: the difference of two finite times (±1e308) can overflow to inf, and inf/inf is NaN.
+      const double alpha =
+          std::clamp((0.5 * t - 0.5 * a.timestamp_s) / (0.5 * b.timestamp_s - 0.5 * a.timestamp_s), 0.0, 1.0);
       translation_m = (1.0 - alpha) * a.t_m + alpha * b.t_m;
       rotation = a.q.slerp(alpha, b.q);  // takes the shorter arc
     }

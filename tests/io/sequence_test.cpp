@@ -693,6 +693,20 @@ TEST(TumReaderTest, CameraGroundTruthIsInterpolatedAtTheDepthTime) {
   check(3, 0.5);    // 11 s
 }
 
+TEST(TumReaderTest, GroundTruthTimesNearTheLimitsOfADoubleStillInterpolate) {
+  // The samples' time difference (about 3.4e308) overflows a double; the pose must not be NaN.
+  const fs::path folder = ScratchDir("tum_ground_truth_extreme");
+  WriteTumImages(folder, {"1.6e308"}, {});
+  WriteText(folder / "groundtruth.txt",
+            "-1.7e308 0.0 2.0 0.0 0 0 0 1\n"
+            "1.7e308 1.0 2.0 0.0 0 0 0 1\n");
+  auto reader = OpenSequence(folder);
+  const std::optional<Pose> pose = reader->CameraGroundTruth(0);
+  ASSERT_TRUE(pose.has_value());
+  EXPECT_TRUE(pose->matrix().allFinite());
+  EXPECT_NEAR(pose->translation().x(), (1.6 + 1.7) / 3.4, 1e-5);
+}
+
 TEST(TumReaderTest, CameraJsonGivesTheIntrinsics) {
   const fs::path folder = ScratchDir("tum_camera_json");
   WriteTumImages(folder, {"1.0"}, {"1.01"});
