@@ -182,7 +182,7 @@ TEST(DetectorTest, NothingToFindIsNotValidWithTheReason) {
   dark.depth = DepthImage(640, 480);
   const DetectResult no_depth = detector.Detect(dark);
   EXPECT_FALSE(no_depth.valid);
-  EXPECT_EQ(no_depth.reason, "no depth in range [0.400000, 4.000000] m");
+  EXPECT_EQ(no_depth.reason, "no depth in range [0.4, 4] m");
   EXPECT_TRUE(no_depth.instances.empty());
   // The table alone: nothing above the ground plane.
   StaticSceneParams params;
@@ -221,7 +221,7 @@ TEST(DetectorTest, ContradictoryParametersAndAnUnpreparedModelAreErrors) {
     Detector detector(models.mug_model, params);
     FAIL() << "expected an Error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "detect: min_depth_m 2.000000 is not below max_depth_m 1.000000");
+    EXPECT_EQ(std::string(e.what()), "detect: min_depth_m 2 is not below max_depth_m 1");
   }
   try {
     Detector detector(PreparedModel{}, DetectParams{});
