@@ -78,6 +78,22 @@ std::vector<ObjectTrack> Pipeline::FinishTouches(double timestamp_s) {
   return finished;
 }
 
+bool Pipeline::SupportsTrackedObjects(const Plane& plane, const std::vector<ObjectTrack>& objects) const {
+  constexpr std::size_t kMaxSamples = 256;  // spread over the model's samples: the share, not every point
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    if (!objects[i].track.valid) continue;
+    const std::vector<Eigen::Vector3f>& points_model = objects_[i].model->points_model;
+    const std::size_t stride = std::max<std::size_t>(1, points_model.size() / kMaxSamples);
+    std::size_t n = 0;
+    std::size_t n_sunk = 0;
+    for (std::size_t k = 0; k < points_model.size(); k += stride, ++n) {
+      if (plane.SignedDistanceM(objects[i].track.camera_T_model * points_model[k]) < -params_.sunk_tolerance_m) ++n_sunk;
+    }
+    if (n > 0 && static_cast<float>(n_sunk) > params_.max_sunk_share * static_cast<float>(n)) return false;
+  }
+  return true;
+}
+
 // Object i's gestures from its pose and touch events.
 void Pipeline::Interpret(const RgbdFrame& frame, std::size_t i, ObjectTrack& object) {
   GestureInput input;
@@ -133,12 +149,18 @@ FrameResult Pipeline::Process(const RgbdFrame& frame) {
   }
   if (ground) last_ground_camera_ = ground;
   const Clock::time_point planed = Clock::now();
-  result.has_ground_plane = ground.has_value();
-  if (ground) result.ground_camera = *ground;
 
   for (std::size_t i = 0; i < trackers_.size(); ++i) {
     result.objects.push_back({static_cast<int>(i) + 1, objects_[i].name, trackers_[i]->Update(frame, ground), {}, {}, {}});
   }
+  // A fitted plane that an object tracked now sinks into is not its support (seen along the
+  // table, the sensor measures little of it, and RANSAC can fit the mug and the hand): touch
+  // and gestures then go without a plane rather than cut the finger away with a wrong one.
+  if (!params_.ground_camera && last_ground_camera_ && !SupportsTrackedObjects(*last_ground_camera_, result.objects)) {
+    last_ground_camera_.reset();
+  }
+  result.has_ground_plane = last_ground_camera_.has_value();
+  if (last_ground_camera_) result.ground_camera = *last_ground_camera_;
   const Clock::time_point tracked = Clock::now();
   for (std::size_t i = 0; i < trackers_.size(); ++i) {
     if (touches_[i]) DetectTouch(frame, i, result.objects[i]);

@@ -17,6 +17,7 @@
 #include "touchtrack/sim/procedural_mug.h"
 #include "touchtrack/sim/static_scene.h"
 #include "touchtrack/sim/stress_scenarios.h"
+#include "touchtrack/sim/touch_study.h"
 #include "touchtrack/sim/track_study.h"
 
 #include "scenario_frames.h"
@@ -220,6 +221,54 @@ TEST(PipelineTest, StartsFromAGivenPoseAndRejectsBadObjects) {
   EXPECT_THROW(pipeline.StartTracking(2, start, 0.0), Error);
   EXPECT_THROW(Pipeline({}, PipelineParams{}), Error);
   EXPECT_EQ(TrackStateName(TrackState::kLost), "lost");
+}
+
+// Whether `plane` is the simulated table: normals within 5°, offsets within 1 cm.
+bool IsTheTable(const Plane& plane, const GroundPlane& table) {
+  return plane.n_camera.dot(table.n_camera) > std::cos(5.0F * 3.14159265F / 180.0F) && std::abs(plane.d_m - table.d_m) < 0.01F;
+}
+
+// The plane the pipeline reports (and touch and gestures use) is the table or none: in the
+// touch study's view along the table (the camera 10 cm above it) the sensor measures little
+// of the table and RANSAC fits a plane through the mug and the hand; the mug, at its true
+// pose here, sinks into that plane, so it is dropped. Where the table is in plain view, the
+// fitted table is kept while the mug is tracked, between fits.
+TEST(PipelineTest, AFittedPlaneThatATrackedObjectSinksIntoIsDropped) {
+  TouchStudyParams study;
+  study.n_participants = 1;
+  study.touches_per_zone = 1;
+  study.condition_2_zones = false;
+  study.condition_4_zones = false;
+  study.condition_6_zones = false;
+  const TouchStudyScenario touch_study(study, MugParams{}, HandParams{});
+  const PreparedModel touch_mug = Prepare(touch_study.models().front().mesh_m);
+  testing::ScenarioFrames along_the_table(touch_study, 1);
+  PipelineParams truth;
+  truth.tracker_kind = TrackerKind::kTruth;
+  Pipeline oracle({{&touch_mug, "mug"}}, truth);
+  for (int i = 0; i < 3; ++i) {
+    const RgbdFrame& frame = along_the_table.Frame(i);
+    oracle.StartTracking(1, along_the_table.world().truth.front().camera_T_model, frame.timestamp_s);
+    const FrameResult result = oracle.Process(frame);
+    ASSERT_TRUE(result.objects.front().track.valid);
+    if (result.has_ground_plane) {
+      EXPECT_TRUE(IsTheTable(result.ground_camera, along_the_table.world().planes.front())) << "frame " << i;
+    }
+  }
+
+  const StaticScene scene = MakeStaticScene(MakeMug(), StaticSceneParams{});
+  const Mesh mug = MakeMug();
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  RgbdFrame frame;
+  Pipeline pipeline({{&MugModel(), "mug"}}, PipelineParams{});
+  for (int i = 0; i < 4; ++i) {
+    simulator.SimulateInto({{&mug, scene.camera_T_model, Rgb8{30, 40, 120}, 1}}, {scene.table}, i, i / 30.0, frame);
+    const FrameResult result = pipeline.Process(frame);
+    if (!result.objects.front().track.valid) continue;
+    EXPECT_TRUE(result.has_ground_plane) << "frame " << i;
+    EXPECT_TRUE(IsTheTable(result.ground_camera, scene.table)) << "frame " << i;
+  }
+  EXPECT_EQ(pipeline.Process(frame).objects.front().track.state, TrackState::kTracking);
 }
 
 }  // namespace

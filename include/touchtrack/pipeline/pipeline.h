@@ -60,6 +60,10 @@ struct PipelineParams {
   GroundPlaneParams ground;             // the automatic fit, when no plane is given
   std::optional<Plane> ground_camera;   // the supporting plane, when known (three clicked pixels)
   bool fit_ground_plane = true;         // without a given plane, fit one whenever an object is searched for
+  // A fitted plane into which a tracked object sinks (more than this share of its model's
+  // samples deeper than sunk_tolerance_m below it) is not what it stands on: it is dropped.
+  float max_sunk_share = 0.1F;
+  float sunk_tolerance_m = 0.01F;
   TouchKind touch_kind = TouchKind::kDefault;
   TouchParams touch;
   ThesisTouchParams touch_thesis;
@@ -89,7 +93,7 @@ struct FrameResult {
   double timestamp_s = 0.0;
   std::vector<ObjectTrack> objects;
   bool has_ground_plane = false;
-  Plane ground_camera;          // the plane used, when has_ground_plane
+  Plane ground_camera;          // the plane in use (given, or fitted and not dropped), when has_ground_plane
   FrameTimings timings;
 };
 
@@ -116,13 +120,15 @@ class Pipeline {
   };
   void DetectTouch(const RgbdFrame& frame, std::size_t i, ObjectTrack& object);
   void Interpret(const RgbdFrame& frame, std::size_t i, ObjectTrack& object);
+  [[nodiscard]] bool SupportsTrackedObjects(const Plane& plane, const std::vector<ObjectTrack>& objects) const;
 
   std::vector<PipelineObject> objects_;
   PipelineParams params_;
   std::vector<std::unique_ptr<Tracker>> trackers_;
   std::vector<std::optional<ObjectTouch>> touches_;  // per object: present when it has zones
   std::vector<GestureInterpreter> interpreters_;     // per object
-  std::optional<Plane> last_ground_camera_;           // the last plane fitted (touch uses it between fits)
+  std::optional<Plane> last_ground_camera_;           // the plane in use: given, or the last fitted one that the
+                                                      //   tracked objects stand on (touch and gestures use it between fits)
 };
 
 }  // namespace touchtrack
