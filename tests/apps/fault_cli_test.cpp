@@ -18,6 +18,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -82,13 +83,19 @@ bool WaitFor(Ready ready, std::chrono::seconds timeout) {
 
 class FaultCliTest : public ::testing::Test {
  protected:
-  // One simulated mug scene (640×480, 8 frames) for all tests; each copies it.
+  // One simulated mug scene (640×480, 8 frames) for all tests; each copies it. Its folder is
+  // per process: ctest -j runs each test in its own process, and a shared one raced (a test
+  // whose SetUpTestSuite found the scene being rewritten was skipped, not run).
   static void SetUpTestSuite() {
-    const fs::path dir = testing::ScratchDir("cli-fault-shared");
+    const fs::path dir = testing::ScratchDir("cli-fault-shared-" + std::to_string(::getpid()));
     const CommandRun run = testing::RunTouchtrack(
         "simulate static -o " + Quoted(dir / "data") + " --object mug --set sim.static_scene.n_frames=8", dir / "run");
     ASSERT_EQ(run.exit_code, 0) << run.err;
     shared_scene_ = dir / "data" / "test" / "000001";
+  }
+  static void TearDownTestSuite() {
+    std::error_code ignored;
+    if (!shared_scene_.empty()) fs::remove_all(shared_scene_.parent_path().parent_path().parent_path(), ignored);
   }
   void SetUp() override {
     dir_ = testing::ScratchDir(std::string("cli-fault-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
