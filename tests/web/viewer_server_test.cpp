@@ -126,7 +126,9 @@ TEST(ViewerServer, PublishingNeverWaitsForAStream) {
   server.Publish("{}");
   page.join();
   const ViewerStreamStats stats = server.stats();
-  EXPECT_GT(stats.n_published, 1000U);  // had Publish waited for the 20 Hz stream, 30 at most
+  // Had Publish waited for the 20 Hz stream, 30 at most. 10× that, not the ~3000 of an idle
+  // Release build: under ASan on a loaded machine each 40 kB publish is slow (738 seen).
+  EXPECT_GT(stats.n_published, 300U);
   EXPECT_GE(n_frames.load(), 5);
   EXPECT_LE(stats.n_sent, 40U);  // at most 20 a second
   EXPECT_GT(stats.n_dropped, stats.n_sent);
