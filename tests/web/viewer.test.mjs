@@ -2,7 +2,7 @@
 // playwright-core from web/node_modules. It starts `touchtrack track --input sim://… --serve
 // 127.0.0.1:0`, waits for the model, clicks three floor points and checks the plane is set,
 // clicks Track and checks the pose read-out follows the frames at ≥ 15 updates a second
-// (or 80 % of the tracker's rate, when the tracker is slower than that),
+// (or, when the tracker itself is slower, every snapshot it published),
 // then serves eval results made here with the CLI (`touchtrack view`) and checks the plots
 // hold data. Page errors and console errors fail it; screenshots go to --out.
 // Exit 0 pass, 1 fail, 77 skipped (no Chromium or no web/node_modules).
@@ -151,12 +151,15 @@ async function main() {
   const median = rates.length > 0 ? rates[Math.floor(rates.length / 2)] : 0;
   log('updates/s:', all.join(', '), 'fps', await page.textContent('#fps'), 'latency', await page.textContent('#latency'),
       'stream', await page.textContent('#stream-stats'));
-  // 15 a second when the tracker runs at full rate; a tracker slower than that (a sanitiser
-  // build, a loaded machine) publishes less, and the stream must then keep up with it.
+  // 15 a second when the tracker runs at full rate. A tracker slower than that (a sanitiser
+  // build, a loaded machine: detections of a second hold up its frames) publishes less, and
+  // the stream must then have kept up with it: every published snapshot sent, none dropped.
   const trackerFps = Number(await page.textContent('#fps'));
-  const wanted = Math.min(15, Math.floor(0.8 * trackerFps));
-  check(rates.length >= 3 && median >= wanted,
-        `≥ ${wanted} updates a second arrive while tracking at ${trackerFps} fps (median ${median} over ${rates.length} s of tracking)`);
+  const streamStats = await page.textContent('#stream-stats');
+  const dropped = Number((/(\d+) dropped/.exec(streamStats) || [])[1]);
+  check(rates.length >= 3 && (median >= 15 || (trackerFps < 15 && dropped === 0)),
+        `≥ 15 updates a second arrive while tracking, or all of a slower tracker's (median ${median} over ${rates.length} s ` +
+        `of tracking at ${trackerFps} fps; stream: ${streamStats})`);
   const sizes = await page.evaluate(() => JSON.stringify(window.touchtrackViewer.last).length);
   log('message size (bytes):', sizes);
   await page.screenshot({ path: path.join(out, '3-tracking.png') });
