@@ -288,10 +288,10 @@ void Run(const Options& o) {
   // time: the object whose obj_id is its model's trailing number (obj_000002.ply: 2), else its place.
   const auto start_from_truth = [&](const RgbdFrame& frame, bool required) {
     const auto at = truth_at_time_s.find(frame.timestamp_s);
+    const std::vector<GroundTruthPose> none;
+    const std::vector<GroundTruthPose>& truth = at == truth_at_time_s.end() ? none : at->second;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       const int obj_id = TrailingNumber(models[i].name, static_cast<int>(i) + 1);
-      const std::vector<GroundTruthPose> none;
-      const std::vector<GroundTruthPose>& truth = at == truth_at_time_s.end() ? none : at->second;
       const auto found = std::find_if(truth.begin(), truth.end(), [obj_id](const GroundTruthPose& t) { return t.obj_id == obj_id; });
       if (found != truth.end()) {
         pipeline->StartTracking(static_cast<int>(i) + 1, found->camera_T_model, frame.timestamp_s);

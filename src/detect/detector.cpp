@@ -9,7 +9,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <utility>
 
@@ -19,6 +18,7 @@
 
 #include "detect/pair_feature.h"
 #include "touchtrack/core/error.h"
+#include "touchtrack/core/number_text.h"
 #include "touchtrack/scene/kd_tree.h"
 #include "touchtrack/scene/unproject.h"
 #include "touchtrack/scene/voxel_grid.h"
@@ -31,13 +31,6 @@ using detect_detail::PairQuantiser;
 using detect_detail::SplitMix64;
 
 namespace {
-
-// A number as a person writes it in a message (0.4, 4, 0.22), where std::to_string gives 0.400000.
-std::string Text(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 constexpr float kDegToRad = std::numbers::pi_v<float> / 180.0F;
 constexpr std::uint8_t kNoPixel = 0;
@@ -101,7 +94,7 @@ void CheckParams(const PreparedModel& model, const DetectParams& p) {
     fail("the model is not prepared; expected a model from Prepare or LoadPreparedModel");
   }
   if (!(p.min_depth_m < p.max_depth_m)) {
-    fail("min_depth_m " + Text(p.min_depth_m) + " is not below max_depth_m " + Text(p.max_depth_m));
+    fail("min_depth_m " + NumberText(p.min_depth_m) + " is not below max_depth_m " + NumberText(p.max_depth_m));
   }
   if (p.min_iterations > p.max_iterations) {
     fail("min_iterations " + std::to_string(p.min_iterations) + " exceeds max_iterations " +
@@ -714,7 +707,7 @@ struct Detector::Impl {
     }
     result.n_scene_points = n_in_range;
     if (n_in_range == 0) {
-      result.reason = "no depth in range [" + Text(p.min_depth_m) + ", " + Text(p.max_depth_m) + "] m";
+      result.reason = "no depth in range [" + NumberText(p.min_depth_m) + ", " + NumberText(p.max_depth_m) + "] m";
       return Finish(std::move(result), start_time);
     }
 
@@ -942,10 +935,10 @@ struct Detector::Impl {
     result.valid = !result.instances.empty();
     if (!result.valid) {
       result.reason = candidates.empty()
-                          ? "no hypothesis reached acceptance_score " + Text(p.acceptance_score) + " in " +
+                          ? "no hypothesis reached acceptance_score " + NumberText(p.acceptance_score) + " in " +
                                 std::to_string(result.n_iterations) + " draws"
-                          : "no hypothesis kept acceptance_score " + Text(p.acceptance_score) +
-                                " after refinement (best before: " + Text(best_score) + ")";
+                          : "no hypothesis kept acceptance_score " + NumberText(p.acceptance_score) +
+                                " after refinement (best before: " + NumberText(best_score) + ")";
     }
     return Finish(std::move(result), start_time);
   }

@@ -8,15 +8,11 @@
 #include <string_view>
 
 #include "touchtrack/core/error.h"
+#include "touchtrack/core/number_text.h"
 
 namespace touchtrack::sim_detail {
 
-// A number as a person reads it ("0.004", "1e-05").
-inline std::string NumberText(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+using touchtrack::NumberText;  // core/number_text.h
 
 // Throws Error "<stage>: <what>" unless `ok`.
 inline void Require(bool ok, std::string_view stage, const std::string& what) {
