@@ -124,25 +124,24 @@ bool DefaultTouchDetector::SelectFinger() {
   const CropRect& r = model_depth_.rect;
   const std::size_t n = kind_.size();
   component_.assign(n, -1);
-  int best = -1;
-  int best_over = 0;
-  int best_size = 0;
+  members_.clear();
+  candidates_.clear();
   int n_components = 0;
   for (std::size_t seed = 0; seed < n; ++seed) {
     if (kind_[seed] == kNothing || component_[seed] >= 0) continue;
     const int id = n_components++;
-    queue_.clear();
-    queue_.push_back(static_cast<int>(seed));
+    Candidate candidate;
+    candidate.begin = members_.size();
+    members_.push_back(static_cast<int>(seed));
     component_[seed] = id;
-    int n_over = 0;
-    int n_measured = 0;  // pixels in front of the surface or beside it (colour-only ones join, do not count)
     bool near_silhouette = false;
-    for (std::size_t head = 0; head < queue_.size(); ++head) {
-      const int i = queue_[head];
+    for (std::size_t head = candidate.begin; head < members_.size(); ++head) {
+      const int i = members_[head];
       const int x = i % r.width;
       const int y = i / r.width;
-      if (kind_[static_cast<std::size_t>(i)] == kOccluder) ++n_over;
-      if (kind_[static_cast<std::size_t>(i)] != kColorOnly) ++n_measured;
+      if (kind_[static_cast<std::size_t>(i)] == kOccluder) ++candidate.n_over;
+      // Pixels in front of the surface or beside it count; colour-only ones join, do not count.
+      if (kind_[static_cast<std::size_t>(i)] != kColorOnly) ++candidate.size;
       const float z = measured_camera_[static_cast<std::size_t>(i)].z();
       const int nx[4] = {x - 1, x + 1, x, x};
       const int ny[4] = {y, y, y - 1, y + 1};
@@ -154,21 +153,33 @@ bool DefaultTouchDetector::SelectFinger() {
         if (kind_[ju] == kNothing || component_[ju] >= 0) continue;
         if (std::abs(measured_camera_[ju].z() - z) > params_.max_neighbour_jump_m) continue;
         component_[ju] = id;
-        queue_.push_back(j);
+        members_.push_back(j);
       }
     }
-    const int size = n_measured;
-    if (size < params_.min_finger_px || (n_over == 0 && !near_silhouette)) continue;
-    if (n_over > best_over || (n_over == best_over && size > best_size)) {
-      best = id;
-      best_over = n_over;
-      best_size = size;
+    candidate.end = members_.size();
+    if (candidate.size < params_.min_finger_px || (candidate.n_over == 0 && !near_silhouette)) continue;
+    candidates_.push_back(candidate);
+  }
+  // The finger is the region with the most pixels in front of the surface (then the largest)
+  // among those that reach the object: a hand held in front of the object, between it and the
+  // camera, occludes more of it than the finger touching it beside the hand.
+  if (candidates_.size() > 1) {
+    for (Candidate& candidate : candidates_) candidate.reaches = Reaches(candidate);
+  }
+  const bool any_reaches = std::any_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.reaches; });
+  const Candidate* best = nullptr;
+  for (const Candidate& candidate : candidates_) {
+    if (any_reaches && !candidate.reaches) continue;
+    if (best == nullptr || candidate.n_over > best->n_over ||
+        (candidate.n_over == best->n_over && candidate.size > best->size)) {
+      best = &candidate;
     }
   }
   finger_.clear();
-  if (best < 0) return false;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (component_[i] != best || kind_[i] == kColorOnly) continue;
+  if (best == nullptr) return false;
+  for (std::size_t k = best->begin; k < best->end; ++k) {
+    const auto i = static_cast<std::size_t>(members_[k]);
+    if (kind_[i] == kColorOnly) continue;
     FingerPoint point;
     point.x = static_cast<int>(i) % r.width + r.x0;
     point.y = static_cast<int>(i) / r.width + r.y0;
@@ -176,6 +187,31 @@ bool DefaultTouchDetector::SelectFinger() {
     finger_.push_back(point);
   }
   return true;
+}
+
+// Whether some of the region's points lie within the search radius of the rendered surface
+// (at most 64 of its points inside the model's grown box are searched, spread over it).
+bool DefaultTouchDetector::Reaches(const Candidate& candidate) const {
+  const Eigen::Vector3f lo = box_min_model_ - Eigen::Vector3f::Constant(params_.search_radius_m);
+  const Eigen::Vector3f hi = box_max_model_ + Eigen::Vector3f::Constant(params_.search_radius_m);
+  std::size_t n_in_box = 0;
+  for (std::size_t k = candidate.begin; k < candidate.end; ++k) {
+    const auto i = static_cast<std::size_t>(members_[k]);
+    const Eigen::Vector3f p_model = model_T_camera_ * measured_camera_[i];
+    n_in_box += (p_model.array() >= lo.array()).all() && (p_model.array() <= hi.array()).all() ? 1 : 0;
+  }
+  if (n_in_box == 0) return false;
+  const std::size_t stride = std::max<std::size_t>(1, n_in_box / 64);
+  std::size_t n_seen = 0;
+  Eigen::Vector3f nearest;
+  for (std::size_t k = candidate.begin; k < candidate.end; ++k) {
+    const auto i = static_cast<std::size_t>(members_[k]);
+    const Eigen::Vector3f p_model = model_T_camera_ * measured_camera_[i];
+    if ((p_model.array() < lo.array()).any() || (p_model.array() > hi.array()).any()) continue;
+    if (n_seen++ % stride != 0) continue;
+    if (NearestSurface(measured_camera_[i], 2, nearest) < params_.search_radius_m) return true;
+  }
+  return false;
 }
 
 float DefaultTouchDetector::NearestSurface(const Eigen::Vector3f& p_camera, int stride, Eigen::Vector3f& nearest) const {

@@ -3,6 +3,8 @@
 // default detector; a two-colour mug; the thesis' baseline finding touches; bad input.
 #include "touchtrack/touch/touch.h"
 
+#include <cmath>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -10,6 +12,9 @@
 
 #include "touch_study_runner.h"
 #include "touchtrack/core/error.h"
+#include "touchtrack/sim/hand_model.h"
+#include "touchtrack/sim/primitives.h"
+#include "touchtrack/sim/renderer.h"
 #include "touchtrack/touch/default_touch_detector.h"
 
 namespace touchtrack {
@@ -100,6 +105,74 @@ TEST(TouchDetectorTest, ThesisModeFindsTouchesOnTheSolidMug) {
   stats.Print("thesis, 1 zone");
   EXPECT_GT(stats.n_touch_frames_touching, 0);
   EXPECT_GE(stats.Accuracy(1), 1.0 / 3.0);
+}
+
+// A noise-free view (depth in 0.1 mm units) of the given objects.
+RgbdFrame RenderedFrame(const std::vector<SceneObject>& objects) {
+  RenderedView view;
+  Render(CameraIntrinsics::KinectV1(), objects, {}, RenderParams{}, view);
+  RgbdFrame frame;
+  frame.intrinsics = CameraIntrinsics::KinectV1();
+  frame.depth_unit_m = 0.0001F;
+  frame.depth = DepthImage(view.width_px, view.height_px, 0);
+  for (int y = 0; y < view.height_px; ++y) {
+    for (int x = 0; x < view.width_px; ++x) {
+      frame.depth.at(x, y) = static_cast<std::uint16_t>(std::lround(view.depth_m[view.Index(x, y)] / frame.depth_unit_m));
+    }
+  }
+  frame.color = view.color;
+  return frame;
+}
+
+// A hand held between the camera and the mug, 10 cm in front of it over its left half, is
+// a bigger occluder than the finger touching the mug's front on the right: the finger is
+// the region that reaches the mug, not the one that hides most of it.
+TEST(TouchDetectorTest, DefaultTakesTheFingerThatReachesTheObjectNotAHandInFrontOfIt) {
+  const Mesh mug = MakeMug();
+  const PreparedModel model = Prepare(mug);
+  const Mesh hand = MakeHandMesh();
+  const Mesh blocker = MakeBox(Eigen::Vector3f(0.08F, 0.02F, 0.10F), Rgb8{225, 170, 140});
+  Pose camera_T_model = Pose::Identity();  // the mug upright, its model y away from the camera
+  camera_T_model.linear() << 1.0F, 0.0F, 0.0F, 0.0F, 0.0F, -1.0F, 0.0F, 1.0F, 0.0F;
+  camera_T_model.translation() = Eigen::Vector3f(0.0F, 0.05F, 1.0F);
+  // The target: the mug's front surface 2 cm right of its axis, 5 cm above its bottom.
+  const CameraIntrinsics kinect = CameraIntrinsics::KinectV1();
+  const Eigen::Vector2f target_px = kinect.Project(camera_T_model * Eigen::Vector3f(0.02F, -0.03F, 0.05F));
+  const RgbdFrame mug_only = RenderedFrame({SceneObject{&mug, camera_T_model, Rgb8{25, 40, 110}, 1}});
+  const int u = static_cast<int>(std::lround(target_px.x()));
+  const int v = static_cast<int>(std::lround(target_px.y()));
+  const Eigen::Vector3f target_camera = kinect.Unproject(static_cast<float>(u), static_cast<float>(v), mug_only.DepthAtM(u, v));
+  ASSERT_GT(target_camera.z(), 0.9F);
+  const Pose camera_T_hand =
+      HandPoseForFingertip(target_camera, Eigen::Vector3f(-0.4F, 0.3F, 0.9F), 0.0F, HandParams{}, Eigen::Vector3f::UnitX());
+  Pose camera_T_blocker = Pose::Identity();  // the box's z up, as the mug's
+  camera_T_blocker.linear() = camera_T_model.linear();
+  camera_T_blocker.translation() = Eigen::Vector3f(-0.045F, 0.05F, 0.86F);
+  const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
+  const SceneObject hand_object{&hand, camera_T_hand, Rgb8{225, 170, 140}, 2};
+  const SceneObject blocker_object{&blocker, camera_T_blocker, Rgb8{225, 170, 140}, 3};
+
+  TouchInput input;
+  input.model = &model;
+  input.mesh = &mug;
+  input.camera_T_model = camera_T_model;
+  const auto detector = MakeTouchDetector(TouchKind::kDefault, TouchParams{}, ThesisTouchParams{});
+  const RgbdFrame blocked = RenderedFrame({mug_object, blocker_object});
+  input.frame = &blocked;
+  for (int i = 0; i < 3; ++i) {
+    const TouchResult result = detector->Update(input);
+    EXPECT_FALSE(result.contact) << "the blocker alone, frame " << i << ": gap " << result.gap_m;
+  }
+  const RgbdFrame touched = RenderedFrame({mug_object, hand_object, blocker_object});
+  input.frame = &touched;
+  TouchResult result;
+  for (int i = 0; i < 3; ++i) result = detector->Update(input);
+  ASSERT_TRUE(result.finger_found);
+  EXPECT_LT(std::abs(result.gap_m), 0.003F);
+  EXPECT_TRUE(result.touching);
+  ASSERT_TRUE(result.contact_model_m.has_value());
+  const Eigen::Vector3f target_model = camera_T_model.inverse(Eigen::Isometry) * target_camera;
+  EXPECT_LT((*result.contact_model_m - target_model).norm(), 0.005F) << result.contact_model_m->transpose();
 }
 
 RgbdFrame EmptyScene() {

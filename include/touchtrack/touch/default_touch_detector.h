@@ -1,6 +1,7 @@
 // Our touch detector (TouchKind::kDefault): see touch.h for the steps.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -27,11 +28,20 @@ class DefaultTouchDetector final : public TouchDetector {
     float surface_distance_m = 0.0F;
     Eigen::Vector3f surface_camera = Eigen::Vector3f::Zero();  // nearest rendered surface point
   };
+  // A connected region of occluder pixels that may be the finger: members_[begin, end).
+  struct Candidate {
+    std::size_t begin = 0;
+    std::size_t end = 0;
+    int n_over = 0;        // pixels in front of the rendered surface
+    int size = 0;          // pixels in front of it or beside its silhouette
+    bool reaches = false;  // some of its points within search_radius_m of the surface (worked out when it matters)
+  };
 
   void RenderModel(const TouchInput& input, const CropRect& rect);
   void Classify(const TouchInput& input);
   [[nodiscard]] bool ExplainedBySilhouette(int x, int y, float z) const;
   bool SelectFinger();
+  [[nodiscard]] bool Reaches(const Candidate& candidate) const;
   // Nearest rendered surface point to p_camera, searched around its pixel (stride px apart).
   [[nodiscard]] float NearestSurface(const Eigen::Vector3f& p_camera, int stride, Eigen::Vector3f& nearest) const;
   [[nodiscard]] Eigen::Vector3f FitSphere(const std::vector<Eigen::Vector3f>& tip, const Eigen::Vector3f& tip_mean,
@@ -50,7 +60,8 @@ class DefaultTouchDetector final : public TouchDetector {
   std::vector<Eigen::Vector3f> measured_camera_;  // measured points of the crop (z = 0 where none)
   std::vector<std::uint8_t> kind_;                // per crop pixel: see Classify
   std::vector<int> component_;                    // per crop pixel: region index or -1
-  std::vector<int> queue_;
+  std::vector<int> members_;                      // the regions' crop pixels, region after region
+  std::vector<Candidate> candidates_;
   std::vector<FingerPoint> finger_;
   std::vector<Hsv> model_hues_;                   // saturated hues of the model's colours
   const Mesh* hues_of_ = nullptr;
