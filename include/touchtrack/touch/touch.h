@@ -69,9 +69,9 @@ struct TouchParams {
                                         // capsule measured worse on the simulated study: kept for real data)
   float fingertip_reach_m = 0.03F;      // the finger's points this near the tip fit its cylinder and end
   float sphere_inlier_m = 0.0025F;      // the trimmed steps use the tip points this close to the sphere
-  float enter_gap_m = 0.0045F;           // raw contact: the fitted sphere's gap to the surface at most this
+  float enter_gap_m = 0.004F;           // raw contact: the fitted sphere's gap to the surface at most this
   float leave_gap_m = 0.007F;           // a touch ends once the gap exceeds this (hysteresis)
-  int min_down_frames = 2;              // consecutive contact frames before touching
+  int min_down_frames = 3;              // consecutive contact frames before touching (a hover's noise rarely lasts 3)
   int min_up_frames = 2;                // consecutive non-contact frames before a touch ends
   int max_missing_frames = 3;           // frames a held touch survives without a finger seen
   bool use_color = true;                // colour as the second cue (needs the frame's colour and mesh colours)
