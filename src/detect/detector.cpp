@@ -602,12 +602,6 @@ struct Detector::Impl {
 
   // A candidate refined by ICP and verified without slack (the raw pose is kept when ICP
   // made it worse).
-  // The rank of an instance: its score, with a bonus for standing upright in the camera's
-  // view (the model's z axis along the camera's up, -y).
-  [[nodiscard]] float Rank(const Pose& camera_T_model, float score) const {
-    return score - params.upright_bonus * camera_T_model.linear()(1, 2);
-  }
-
   struct Refined {
     DetectInstance instance;
     std::vector<std::int32_t> support_pixels;  // sorted
@@ -653,7 +647,6 @@ struct Detector::Impl {
     const Pose& pose = r.instance.camera_T_model;
     const auto n_steps = static_cast<int>(std::floor(360.0F / params.turn_step_deg + 1e-3F));
     float best_score = r.instance.score;
-    float best_rank = Rank(pose, best_score);
     Pose best_pose = pose;
     for (int axis = 0; axis < 3; ++axis) {
       for (int k = 1; k < n_steps; ++k) {
@@ -671,16 +664,15 @@ struct Detector::Impl {
                         params.polish_distance_m);
         const float score = EvaluateFull(turned, params.hypothesis_slack_m, nullptr).score -
                             params.unexplained_weight * Unexplained(turned);
-        if (Rank(turned, score) > best_rank) {
+        if (score > best_score) {
           best_score = score;
-          best_rank = Rank(turned, score);
           best_pose = turned;
         }
       }
     }
     if (best_pose.matrix() == pose.matrix()) return;
     Refined turned = RefineCandidate(best_pose, best_score, r.order, cloud);
-    if (Rank(turned.instance.camera_T_model, turned.instance.score) > Rank(pose, r.instance.score)) {
+    if (turned.instance.score > r.instance.score) {
       turned.instance.score_before_icp = r.instance.score_before_icp;
       r = std::move(turned);
     }
@@ -916,10 +908,8 @@ struct Detector::Impl {
       const bool done = std::any_of(refined.begin(), refined.end(), [&](const Refined& r) { return r.order == c->order; });
       if (!done) refined.push_back(RefineCandidate(c->pose, c->evaluation.score, c->order, cloud));
     }
-    const auto by_score = [&](const Refined& a, const Refined& b) {  // by rank: the score, upright preferred
-      const float rank_a = Rank(a.instance.camera_T_model, a.instance.score);
-      const float rank_b = Rank(b.instance.camera_T_model, b.instance.score);
-      return rank_a != rank_b ? rank_a > rank_b : a.order < b.order;
+    const auto by_score = [](const Refined& a, const Refined& b) {
+      return a.instance.score != b.instance.score ? a.instance.score > b.instance.score : a.order < b.order;
     };
     std::sort(refined.begin(), refined.end(), by_score);
     for (std::size_t i = 0; i < refined.size() && i < static_cast<std::size_t>(p.max_instances); ++i) {
@@ -927,10 +917,10 @@ struct Detector::Impl {
     }
     std::sort(refined.begin(), refined.end(), by_score);
     // Conflict resolution: instances explaining the same pixels, or too close to be two
-    // objects, are one; the best ranked stays.
+    // objects, are one; the best stays.
     std::vector<std::size_t> accepted;
     for (std::size_t i = 0; i < refined.size(); ++i) {
-      if (refined[i].instance.score < p.acceptance_score) continue;
+      if (refined[i].instance.score < p.acceptance_score) break;
       if (accepted.size() >= static_cast<std::size_t>(p.max_instances)) break;
       const Eigen::Vector3f centre = refined[i].instance.camera_T_model * model->center_model;
       const bool conflict = std::any_of(accepted.begin(), accepted.end(), [&](std::size_t j) {

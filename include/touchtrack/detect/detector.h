@@ -107,8 +107,6 @@ struct DetectParams {
   int max_refinements = 8;                 // best distinct hypotheses refined by ICP at the end
   float turn_step_deg = 30.0F;             // refined instances are also tried turned about the model's axes
                                            //   in these steps (a mug's handle); 360 = never
-  float upright_bonus = 0.02F;             // ranking (not score) bonus × the model's z axis · the camera's up: of two
-                                           //   poses depth cannot tell apart (a mug's top and bottom), the standing one
   int max_instances = 4;                   // instances returned
   float conflict_overlap = 0.3F;           // hypotheses sharing this share of supported pixels conflict
 
@@ -203,9 +201,6 @@ struct DetectParams {
       "best distinct hypotheses refined by ICP: more finds objects outscored before refinement, costs ~3 ms each");
     v("turn_step_deg", turn_step_deg, ParamRange{1.0, 360.0},
       "refined instances are tried turned about the model's principal axes in these steps (near-symmetric objects); 360 = never");
-    v("upright_bonus", upright_bonus, ParamRange{0.0, 1.0},
-      "instances are ranked by score + this × (the model's z axis · the camera's up, -y): of poses that depth cannot "
-      "tell apart (seen from its side, a mug's top and bottom) the one standing upright wins; 0: score alone");
     v("max_instances", max_instances, ParamRange{1, 1000}, "most instances returned");
     v("conflict_overlap", conflict_overlap, ParamRange{0.0, 1.0},
       "hypotheses sharing this share of their supported pixels explain the same object");
@@ -244,7 +239,7 @@ struct DetectTimings {
 struct DetectResult {
   bool valid = false;          // at least one instance passed acceptance_score
   std::string reason;          // why not, when !valid
-  std::vector<DetectInstance> instances;  // best ranked first (score, upright preferred: upright_bonus)
+  std::vector<DetectInstance> instances;  // best first
   DetectTimings timings;
 
   bool has_ground_plane = false;
