@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -85,13 +86,14 @@ TEST(FaultSkipTest, ACorruptBopFrameIsSkippedWithOneWarningAndKeptAsData) {
   const fs::path bad = folder / "depth" / "000002.png";
   Truncate(bad);
   const std::unique_ptr<SequenceReader> reader = OpenSequence(folder);
-  FramePrefetcher frames(*reader);
+  std::optional<FramePrefetcher> frames;  // made inside the capture: its thread reads, and warns, from the start
   std::vector<int> seen;
   std::vector<SkippedFrame> skipped;
   const std::string warnings = StderrOf([&] {
-    while (const std::optional<RgbdFrame> frame = frames.Next()) {
+    frames.emplace(*reader);
+    while (const std::optional<RgbdFrame> frame = frames->Next()) {
       seen.push_back(frame->depth.pixels[0] - 1);
-      for (SkippedFrame& s : frames.TakeSkipped()) skipped.push_back(s);
+      for (SkippedFrame& s : frames->TakeSkipped()) skipped.push_back(s);
     }
   });
   EXPECT_EQ(seen, (std::vector<int>{0, 1, 3, 4, 5}));
@@ -103,8 +105,8 @@ TEST(FaultSkipTest, ACorruptBopFrameIsSkippedWithOneWarningAndKeptAsData) {
   EXPECT_DOUBLE_EQ(skipped[0].timestamp_s, 0.2);
   EXPECT_EQ(skipped[0].file, bad.string());
   EXPECT_EQ(skipped[0].reason, "cannot decode the image (corrupt or truncated?)");
-  EXPECT_EQ(frames.skipped().size(), 1U);
-  EXPECT_TRUE(frames.TakeSkipped().empty());
+  EXPECT_EQ(frames->skipped().size(), 1U);
+  EXPECT_TRUE(frames->TakeSkipped().empty());
 
   const nlohmann::json line = nlohmann::json::parse(SkippedFrameJsonLine(skipped[0]));
   EXPECT_EQ(line.at("type"), "frame_skipped");
@@ -142,10 +144,11 @@ TEST(FaultSkipTest, AWrongSizeOrSaturatedFrameIsSkippedAndAnEmptyOneReadWithOneW
   WriteDepthPng(folder / "depth" / "000003.png", DepthImage(kWidth, kHeight, 0));
   WriteDepthPng(folder / "depth" / "000004.png", DepthImage(kWidth, kHeight, 0));
   const std::unique_ptr<SequenceReader> reader = OpenSequence(folder);
-  FramePrefetcher frames(*reader);
+  std::optional<FramePrefetcher> frames;  // made inside the capture: its thread reads, and warns, from the start
   std::vector<std::int64_t> seen;
   const std::string warnings = StderrOf([&] {
-    while (const std::optional<RgbdFrame> frame = frames.Next()) seen.push_back(frame->frame_index);
+    frames.emplace(*reader);
+    while (const std::optional<RgbdFrame> frame = frames->Next()) seen.push_back(frame->frame_index);
   });
   EXPECT_EQ(seen, (std::vector<std::int64_t>{0, 3, 4, 5})) << "frames without depth are data (a covered lens)";
   const std::string depth = (folder / "depth").string();
@@ -173,27 +176,29 @@ TEST(FaultSkipTest, ATruncatedTumFrameIsSkippedToo) {
   std::ofstream(folder / "rgb.txt") << "# none\n";
   Truncate(folder / "depth" / "11.png");
   const std::unique_ptr<SequenceReader> reader = OpenSequence(folder);
-  FramePrefetcher frames(*reader);
+  std::optional<FramePrefetcher> frames;  // made inside the capture: its thread reads, and warns, from the start
   std::vector<int> seen;
   const std::string warnings = StderrOf([&] {
-    while (const std::optional<RgbdFrame> frame = frames.Next()) seen.push_back(frame->depth.pixels[0]);
+    frames.emplace(*reader);
+    while (const std::optional<RgbdFrame> frame = frames->Next()) seen.push_back(frame->depth.pixels[0]);
   });
   EXPECT_EQ(seen, (std::vector<int>{1, 3, 4}));
   EXPECT_EQ(warnings, "touchtrack: warning: " + (folder / "depth" / "11.png").string() +
                           ": cannot decode the image (corrupt or truncated?); skipped frame 1\n");
-  ASSERT_EQ(frames.skipped().size(), 1U);
-  EXPECT_DOUBLE_EQ(frames.skipped()[0].timestamp_s, 11.0);
+  ASSERT_EQ(frames->skipped().size(), 1U);
+  EXPECT_DOUBLE_EQ(frames->skipped()[0].timestamp_s, 11.0);
 }
 
 TEST(FaultSkipTest, ASequenceOfBadFramesOnlyIsOneClearError) {
   const fs::path folder = WriteScene("fault_bop_all_bad", 3);
   for (int i = 0; i < 3; ++i) WriteDepthPng(folder / "depth" / ("00000" + std::to_string(i) + ".png"), DepthImage(kWidth, kHeight, 65535));
   const std::unique_ptr<SequenceReader> reader = OpenSequence(folder);
-  FramePrefetcher frames(*reader);
+  std::optional<FramePrefetcher> frames;  // made inside the capture: its thread reads, and warns, from the start
   std::string message;
   const std::string warnings = StderrOf([&] {
+    frames.emplace(*reader);
     try {
-      (void)frames.Next();
+      (void)frames->Next();
     } catch (const Error& error) {
       message = error.what();
     }
