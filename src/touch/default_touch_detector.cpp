@@ -194,21 +194,19 @@ bool DefaultTouchDetector::SelectFinger() {
 bool DefaultTouchDetector::Reaches(const Candidate& candidate) const {
   const Eigen::Vector3f lo = box_min_model_ - Eigen::Vector3f::Constant(params_.search_radius_m);
   const Eigen::Vector3f hi = box_max_model_ + Eigen::Vector3f::Constant(params_.search_radius_m);
+  const auto in_box = [&](std::size_t k) {
+    const Eigen::Vector3f p_model = model_T_camera_ * measured_camera_[static_cast<std::size_t>(members_[k])];
+    return (p_model.array() >= lo.array()).all() && (p_model.array() <= hi.array()).all();
+  };
   std::size_t n_in_box = 0;
-  for (std::size_t k = candidate.begin; k < candidate.end; ++k) {
-    const auto i = static_cast<std::size_t>(members_[k]);
-    const Eigen::Vector3f p_model = model_T_camera_ * measured_camera_[i];
-    n_in_box += (p_model.array() >= lo.array()).all() && (p_model.array() <= hi.array()).all() ? 1 : 0;
-  }
+  for (std::size_t k = candidate.begin; k < candidate.end; ++k) n_in_box += in_box(k) ? 1 : 0;
   if (n_in_box == 0) return false;
   const std::size_t stride = std::max<std::size_t>(1, n_in_box / 64);
   std::size_t n_seen = 0;
   Eigen::Vector3f nearest;
   for (std::size_t k = candidate.begin; k < candidate.end; ++k) {
+    if (!in_box(k) || n_seen++ % stride != 0) continue;
     const auto i = static_cast<std::size_t>(members_[k]);
-    const Eigen::Vector3f p_model = model_T_camera_ * measured_camera_[i];
-    if ((p_model.array() < lo.array()).any() || (p_model.array() > hi.array()).any()) continue;
-    if (n_seen++ % stride != 0) continue;
     if (NearestSurface(measured_camera_[i], 2, nearest) < params_.search_radius_m) return true;
   }
   return false;
