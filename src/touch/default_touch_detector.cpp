@@ -189,15 +189,18 @@ bool DefaultTouchDetector::SelectFinger() {
   return true;
 }
 
+// Whether p_camera lies in the model's box grown by the search radius: points outside it are
+// farther than the search radius from the surface, and not searched.
+bool DefaultTouchDetector::InSearchBox(const Eigen::Vector3f& p_camera) const {
+  const Eigen::Vector3f p_model = model_T_camera_ * p_camera;
+  return (p_model.array() >= box_min_model_.array() - params_.search_radius_m).all() &&
+         (p_model.array() <= box_max_model_.array() + params_.search_radius_m).all();
+}
+
 // Whether some of the region's points lie within the search radius of the rendered surface
-// (at most 64 of its points inside the model's grown box are searched, spread over it).
+// (at most 64 of its points inside the search box are searched, spread over it).
 bool DefaultTouchDetector::Reaches(const Candidate& candidate) const {
-  const Eigen::Vector3f lo = box_min_model_ - Eigen::Vector3f::Constant(params_.search_radius_m);
-  const Eigen::Vector3f hi = box_max_model_ + Eigen::Vector3f::Constant(params_.search_radius_m);
-  const auto in_box = [&](std::size_t k) {
-    const Eigen::Vector3f p_model = model_T_camera_ * measured_camera_[static_cast<std::size_t>(members_[k])];
-    return (p_model.array() >= lo.array()).all() && (p_model.array() <= hi.array()).all();
-  };
+  const auto in_box = [&](std::size_t k) { return InSearchBox(measured_camera_[static_cast<std::size_t>(members_[k])]); };
   std::size_t n_in_box = 0;
   for (std::size_t k = candidate.begin; k < candidate.end; ++k) n_in_box += in_box(k) ? 1 : 0;
   if (n_in_box == 0) return false;
@@ -384,12 +387,8 @@ void DefaultTouchDetector::MeasureRadius(const std::vector<Eigen::Vector3f>& tip
 void DefaultTouchDetector::MeasureFinger(TouchResult& result) {
   // Coarse distances to the surface on every finger point, refined near the nearest.
   float coarse_min = std::numeric_limits<float>::infinity();
-  // Points outside the model's box grown by the search radius are farther than it: not searched.
-  const Eigen::Vector3f lo = box_min_model_ - Eigen::Vector3f::Constant(params_.search_radius_m);
-  const Eigen::Vector3f hi = box_max_model_ + Eigen::Vector3f::Constant(params_.search_radius_m);
   for (FingerPoint& point : finger_) {
-    const Eigen::Vector3f p_model = model_T_camera_ * point.p_camera;
-    if ((p_model.array() < lo.array()).any() || (p_model.array() > hi.array()).any()) {
+    if (!InSearchBox(point.p_camera)) {
       point.surface_distance_m = params_.search_radius_m;
       continue;
     }

@@ -4,7 +4,6 @@
 #include "touchtrack/touch/touch.h"
 
 #include <cmath>
-#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -14,7 +13,6 @@
 #include "touchtrack/core/error.h"
 #include "touchtrack/sim/hand_model.h"
 #include "touchtrack/sim/primitives.h"
-#include "touchtrack/sim/renderer.h"
 #include "touchtrack/touch/default_touch_detector.h"
 
 namespace touchtrack {
@@ -107,21 +105,10 @@ TEST(TouchDetectorTest, ThesisModeFindsTouchesOnTheSolidMug) {
   EXPECT_GE(stats.Accuracy(1), 1.0 / 3.0);
 }
 
-// A noise-free view (depth in 0.1 mm units) of the given objects.
-RgbdFrame RenderedFrame(const std::vector<SceneObject>& objects) {
-  RenderedView view;
-  Render(CameraIntrinsics::KinectV1(), objects, {}, RenderParams{}, view);
-  RgbdFrame frame;
-  frame.intrinsics = CameraIntrinsics::KinectV1();
-  frame.depth_unit_m = 0.0001F;
-  frame.depth = DepthImage(view.width_px, view.height_px, 0);
-  for (int y = 0; y < view.height_px; ++y) {
-    for (int x = 0; x < view.width_px; ++x) {
-      frame.depth.at(x, y) = static_cast<std::uint16_t>(std::lround(view.depth_m[view.Index(x, y)] / frame.depth_unit_m));
-    }
-  }
-  frame.color = view.color;
-  return frame;
+// A noise-free view of the given objects (the ideal sensor).
+RgbdFrame IdealFrame(const std::vector<SceneObject>& objects) {
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams::Ideal());
+  return simulator.Simulate(objects, {}, 0, 0.0);
 }
 
 // A hand held between the camera and the mug, 10 cm in front of it over its left half, is
@@ -138,7 +125,7 @@ TEST(TouchDetectorTest, DefaultTakesTheFingerThatReachesTheObjectNotAHandInFront
   // The target: the mug's front surface 2 cm right of its axis, 5 cm above its bottom.
   const CameraIntrinsics kinect = CameraIntrinsics::KinectV1();
   const Eigen::Vector2f target_px = kinect.Project(camera_T_model * Eigen::Vector3f(0.02F, -0.03F, 0.05F));
-  const RgbdFrame mug_only = RenderedFrame({SceneObject{&mug, camera_T_model, Rgb8{25, 40, 110}, 1}});
+  const RgbdFrame mug_only = IdealFrame({SceneObject{&mug, camera_T_model, Rgb8{25, 40, 110}, 1}});
   const int u = static_cast<int>(std::lround(target_px.x()));
   const int v = static_cast<int>(std::lround(target_px.y()));
   const Eigen::Vector3f target_camera = kinect.Unproject(static_cast<float>(u), static_cast<float>(v), mug_only.DepthAtM(u, v));
@@ -157,13 +144,13 @@ TEST(TouchDetectorTest, DefaultTakesTheFingerThatReachesTheObjectNotAHandInFront
   input.mesh = &mug;
   input.camera_T_model = camera_T_model;
   const auto detector = MakeTouchDetector(TouchKind::kDefault, TouchParams{}, ThesisTouchParams{});
-  const RgbdFrame blocked = RenderedFrame({mug_object, blocker_object});
+  const RgbdFrame blocked = IdealFrame({mug_object, blocker_object});
   input.frame = &blocked;
   for (int i = 0; i < 3; ++i) {
     const TouchResult result = detector->Update(input);
     EXPECT_FALSE(result.contact) << "the blocker alone, frame " << i << ": gap " << result.gap_m;
   }
-  const RgbdFrame touched = RenderedFrame({mug_object, hand_object, blocker_object});
+  const RgbdFrame touched = IdealFrame({mug_object, hand_object, blocker_object});
   input.frame = &touched;
   TouchResult result;
   for (int i = 0; i < 3; ++i) result = detector->Update(input);

@@ -41,6 +41,7 @@ class DefaultTouchDetector final : public TouchDetector {
   void Classify(const TouchInput& input);
   [[nodiscard]] bool ExplainedBySilhouette(int x, int y, float z) const;
   bool SelectFinger();
+  [[nodiscard]] bool InSearchBox(const Eigen::Vector3f& p_camera) const;
   [[nodiscard]] bool Reaches(const Candidate& candidate) const;
   // Nearest rendered surface point to p_camera, searched around its pixel (stride px apart).
   [[nodiscard]] float NearestSurface(const Eigen::Vector3f& p_camera, int stride, Eigen::Vector3f& nearest) const;
