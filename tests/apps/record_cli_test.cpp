@@ -69,7 +69,18 @@ TEST_F(RecordCliTest, CtrlCFinalisesTheRecordingSoItReplays) {
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&files);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // about 70 frames
+  // Ctrl-C once 20 depth images are written (about 0.7 s at 30 Hz; longer on a loaded
+  // machine or under the sanitizers, so the test waits for the frames, not for a time).
+  const auto n_depth_images = [&] {
+    std::error_code error;
+    const fs::path depth = fs::path(out) / "depth";
+    if (!fs::is_directory(depth, error)) return std::ptrdiff_t{0};
+    return std::distance(fs::directory_iterator(depth, error), fs::directory_iterator());
+  };
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (n_depth_images() < 20 && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
