@@ -40,42 +40,39 @@ TouchStudyParams ShortStudy() {
   return study;
 }
 
-// One participant, all four conditions, two touches per zone: 26 trials, run once.
-const testing::TouchStudyStats& DefaultStudy() {
-  static const testing::TouchStudyStats stats = testing::RunTouchStudy(ShortStudy(), testing::TouchStudyRunOptions{});
-  return stats;
-}
-
-TEST(TouchDetectorTest, DefaultFindsTheInstructedZoneForEveryZoneCount) {
-  const testing::TouchStudyStats& stats = DefaultStudy();
+// One participant, all four conditions, two touches per zone: 26 trials. One test, since
+// every check reads the same simulated study (ctest runs each test in its own process, and
+// the study takes 13 s in Release, 2.5 min under the sanitizers).
+TEST(TouchDetectorTest, DefaultMeetsTheTouchTargetsOnAShortStudy) {
+  const testing::TouchStudyStats stats = testing::RunTouchStudy(ShortStudy(), testing::TouchStudyRunOptions{});
   stats.Print("default, 1 participant x 4 conditions x 2 touches per zone");
-  for (const int n_zones : {1, 2, 4, 6}) {
-    ASSERT_TRUE(stats.by_zone_count.count(n_zones)) << n_zones;
-    EXPECT_GE(stats.Accuracy(n_zones), 0.95) << n_zones << " zones";
+  {
+    SCOPED_TRACE("the instructed zone, for every zone count");
+    for (const int n_zones : {1, 2, 4, 6}) {
+      ASSERT_TRUE(stats.by_zone_count.count(n_zones)) << n_zones;
+      EXPECT_GE(stats.Accuracy(n_zones), 0.95) << n_zones << " zones";
+    }
+    EXPECT_EQ(stats.TotalTrials(), 2 * (1 + 2 + 4 + 6));
+    EXPECT_GE(stats.OverallAccuracy(), 0.95);
   }
-  EXPECT_EQ(stats.TotalTrials(), 2 * (1 + 2 + 4 + 6));
-  EXPECT_GE(stats.OverallAccuracy(), 0.95);
-}
-
-TEST(TouchDetectorTest, DefaultHoverIsRarelyATouchAndATouchIsOneTouch) {
-  const testing::TouchStudyStats& stats = DefaultStudy();
-  ASSERT_GT(stats.n_hover_frames, 100);
-  EXPECT_LE(stats.HoverShare(), 0.02);
-  EXPECT_LE(stats.n_false_downs, 1);  // (measured: 1, a touch_down 7 frames after a touch whose tip was misplaced)
-  EXPECT_LE(stats.n_extra_downs, 1);  // at most one flicker over 26 held touches
-}
-
-TEST(TouchDetectorTest, DefaultTouchDownIsWithinTwoFramesOfContact) {
-  const testing::TouchStudyStats& stats = DefaultStudy();
-  ASSERT_FALSE(stats.latency_frames.empty());
-  EXPECT_GE(stats.ShareLatencyWithin(2), 0.85);  // measured 88.5 % (23 of 26); the target is all
-  EXPECT_LE(std::abs(testing::TouchStudyStats::Median(stats.latency_frames)), 2.0);
-}
-
-TEST(TouchDetectorTest, DefaultContactPointIsWithinEightMillimetres) {
-  const testing::TouchStudyStats& stats = DefaultStudy();
-  ASSERT_GT(stats.contact_error_m.size(), 100U);
-  EXPECT_LE(testing::TouchStudyStats::Median(stats.contact_error_m), 0.008);
+  {
+    SCOPED_TRACE("hover is rarely a touch, and a touch is one touch");
+    ASSERT_GT(stats.n_hover_frames, 100);
+    EXPECT_LE(stats.HoverShare(), 0.02);
+    EXPECT_LE(stats.n_false_downs, 1);  // (measured: 1, a touch_down 7 frames after a touch whose tip was misplaced)
+    EXPECT_LE(stats.n_extra_downs, 1);  // at most one flicker over 26 held touches
+  }
+  {
+    SCOPED_TRACE("touch_down within two frames of contact");
+    ASSERT_FALSE(stats.latency_frames.empty());
+    EXPECT_GE(stats.ShareLatencyWithin(2), 0.85);  // measured 88.5 % (23 of 26); the target is all
+    EXPECT_LE(std::abs(testing::TouchStudyStats::Median(stats.latency_frames)), 2.0);
+  }
+  {
+    SCOPED_TRACE("the contact point within 8 mm");
+    ASSERT_GT(stats.contact_error_m.size(), 100U);
+    EXPECT_LE(testing::TouchStudyStats::Median(stats.contact_error_m), 0.008);
+  }
 }
 
 TEST(TouchDetectorTest, DefaultHandlesATwoColourMug) {
