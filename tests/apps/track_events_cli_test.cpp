@@ -128,12 +128,12 @@ TEST_F(TrackEventsCliTest, TouchesReachTheJsonLinesTheEventLogAndARealOscReceive
 }
 
 TEST_F(TrackEventsCliTest, BadEventOptionsAreOneLineErrors) {
-  const fs::path scene = SimulateTouches();
-  CommandRun run = Run("track --model mug --input " + Quoted(scene) + " --no-cache --osc nowhere:port");
+  const std::string scene = "sim://static";  // (the options are checked before any frame is read)
+  CommandRun run = Run("track --model mug --input " + scene + " --no-cache --osc nowhere:port");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--osc: 'nowhere:port' is not an address"), std::string::npos) << run.err;
   std::ofstream(dir_ / "bad.json") << R"({"format": "touchtrack-actions", "version": 1, "actions": [{"gesture": "wave", "action": "x"}]})";
-  run = Run("track --model mug --input " + Quoted(scene) + " --no-cache --actions " + Quoted(dir_ / "bad.json"));
+  run = Run("track --model mug --input " + scene + " --no-cache --actions " + Quoted(dir_ / "bad.json"));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("actions[0]: gesture: 'wave' is not a gesture"), std::string::npos) << run.err;
   EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
