@@ -129,6 +129,7 @@ struct Detector::Impl {
   std::vector<float> z_image;               // metres of the nearest point per pixel, 0 = none
   std::vector<std::uint8_t> pixel_class;    // kNoPixel, kGroundPixel, kCandidatePixel
   std::vector<std::int32_t> touched_pixels; // pixels set this frame (to clear them cheaply)
+  Eigen::Vector3f up_camera = Eigen::Vector3f(0.0F, -1.0F, 0.0F);  // the ground's normal, else the camera's up
   std::vector<std::uint8_t> is_candidate;   // per cloud point
   VoxelGrid voxel_grid;
   std::vector<std::uint32_t> cell_representatives;
@@ -638,24 +639,53 @@ struct Detector::Impl {
     return r;
   }
 
+  // Centroid, in the camera frame, of the model points visible in this pose's view.
+  [[nodiscard]] Eigen::Vector3f VisibleCentroid(const Pose& camera_T_model) const {
+    const std::size_t view = ViewOf(camera_T_model);
+    const std::uint32_t begin = model->verify_start[view];
+    const std::uint32_t end = model->verify_start[view + 1];
+    if (end == begin) return camera_T_model * model->center_model;
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (std::uint32_t k = begin; k < end; ++k) sum += model->points_model[model->verify_points[k]];
+    return camera_T_model * Eigen::Vector3f(sum / static_cast<float>(end - begin));
+  }
+
+  // The pose turned by angle_rad about an axis of the model through its centre.
+  [[nodiscard]] Pose Turned(const Pose& camera_T_model, const Eigen::Vector3f& axis_model, float angle_rad) const {
+    Pose turn = Pose::Identity();
+    turn.linear() = Eigen::AngleAxisf(angle_rad, axis_model).toRotationMatrix();
+    turn.translation() = model->center_model - turn.linear() * model->center_model;
+    return camera_T_model * turn;
+  }
+
+  // How an instance ranks: its score, and upright_bonus × how far the model's z axis points
+  // up (along the ground plane's normal, or the camera's up, -y, without one). Depth cannot
+  // tell a mug's top from its bottom when seen from its side; the bonus decides for the
+  // standing one.
+  [[nodiscard]] float Rank(const Pose& camera_T_model, float score) const {
+    return score + params.upright_bonus * camera_T_model.linear().col(2).dot(up_camera);
+  }
+  [[nodiscard]] float Rank(const Refined& r) const { return Rank(r.instance.camera_T_model, r.instance.score); }
+
   // The refined pose turned about each principal axis of the model (through its centre) in
   // steps of turn_step_deg, each polished: where the model is nearly symmetric (a mug with
-  // its handle in view), ICP keeps a wrong turn; the best turn, refined, replaces it when it
-  // scores higher.
+  // its handle in view), ICP keeps a wrong turn. And the pose turned over, half turns about
+  // the model's x and y axes, each refined by ICP after its visible points are moved onto the
+  // pose's: seen from its side, a mug's top fits the view of its bottom, and a polish does not
+  // bring a half turn back where the model's centre is off its body's axis (the handle). The
+  // best ranked of them, refined, replaces the pose when it ranks higher.
   void TryTurns(Refined& r, const PointCloud& cloud) const {
     if (params.turn_step_deg >= 360.0F) return;
-    const Pose& pose = r.instance.camera_T_model;
+    const Pose pose = r.instance.camera_T_model;
+    const float rank = Rank(r);
     const auto n_steps = static_cast<int>(std::floor(360.0F / params.turn_step_deg + 1e-3F));
+    float best_rank = rank;
     float best_score = r.instance.score;
     Pose best_pose = pose;
     for (int axis = 0; axis < 3; ++axis) {
       for (int k = 1; k < n_steps; ++k) {
-        Pose turn = Pose::Identity();
-        turn.linear() = Eigen::AngleAxisf(static_cast<float>(k) * params.turn_step_deg * kDegToRad,
-                                          principal_axes_model.col(axis))
-                            .toRotationMatrix();
-        turn.translation() = model->center_model - turn.linear() * model->center_model;
-        Pose turned = pose * turn;
+        Pose turned = Turned(pose, principal_axes_model.col(axis),
+                             static_cast<float>(k) * params.turn_step_deg * kDegToRad);
         const std::size_t view = ViewOf(turned);
         const std::uint32_t begin = model->verify_start[view];
         const std::uint32_t count = model->verify_start[view + 1] - begin;
@@ -664,17 +694,25 @@ struct Detector::Impl {
                         params.polish_distance_m);
         const float score = EvaluateFull(turned, params.hypothesis_slack_m, nullptr).score -
                             params.unexplained_weight * Unexplained(turned);
-        if (score > best_score) {
+        if (Rank(turned, score) > best_rank) {
+          best_rank = Rank(turned, score);
           best_score = score;
           best_pose = turned;
         }
       }
     }
-    if (best_pose.matrix() == pose.matrix()) return;
-    Refined turned = RefineCandidate(best_pose, best_score, r.order, cloud);
-    if (turned.instance.score > r.instance.score) {
-      turned.instance.score_before_icp = r.instance.score_before_icp;
-      r = std::move(turned);
+    std::vector<Refined> tried;
+    if (!(best_pose.matrix() == pose.matrix())) tried.push_back(RefineCandidate(best_pose, best_score, r.order, cloud));
+    const Eigen::Vector3f visible_centroid = VisibleCentroid(pose);
+    for (const Eigen::Vector3f& axis_model : {Eigen::Vector3f::UnitX().eval(), Eigen::Vector3f::UnitY().eval()}) {
+      Pose turned_over = Turned(pose, axis_model, std::numbers::pi_v<float>);
+      turned_over.translation() += visible_centroid - VisibleCentroid(turned_over);
+      tried.push_back(RefineCandidate(turned_over, r.instance.score, r.order, cloud));
+    }
+    for (Refined& t : tried) {
+      if (!(Rank(t) > Rank(r))) continue;
+      t.instance.score_before_icp = r.instance.score_before_icp;
+      r = std::move(t);
     }
   }
 
@@ -722,6 +760,7 @@ struct Detector::Impl {
     }
     result.has_ground_plane = ground.has_value();
     if (ground) result.ground_plane = *ground;
+    up_camera = ground ? ground->n_camera : Eigen::Vector3f(0.0F, -1.0F, 0.0F);
     std::size_t n_candidates = 0;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
       if (is_candidate[i] == 0) continue;
@@ -908,19 +947,19 @@ struct Detector::Impl {
       const bool done = std::any_of(refined.begin(), refined.end(), [&](const Refined& r) { return r.order == c->order; });
       if (!done) refined.push_back(RefineCandidate(c->pose, c->evaluation.score, c->order, cloud));
     }
-    const auto by_score = [](const Refined& a, const Refined& b) {
-      return a.instance.score != b.instance.score ? a.instance.score > b.instance.score : a.order < b.order;
+    const auto by_rank = [&](const Refined& a, const Refined& b) {
+      return Rank(a) != Rank(b) ? Rank(a) > Rank(b) : a.order < b.order;
     };
-    std::sort(refined.begin(), refined.end(), by_score);
+    std::sort(refined.begin(), refined.end(), by_rank);
     for (std::size_t i = 0; i < refined.size() && i < static_cast<std::size_t>(p.max_instances); ++i) {
       if (refined[i].instance.score >= p.candidate_min_score) TryTurns(refined[i], cloud);
     }
-    std::sort(refined.begin(), refined.end(), by_score);
+    std::sort(refined.begin(), refined.end(), by_rank);
     // Conflict resolution: instances explaining the same pixels, or too close to be two
-    // objects, are one; the best stays.
+    // objects, are one; the best ranked stays.
     std::vector<std::size_t> accepted;
     for (std::size_t i = 0; i < refined.size(); ++i) {
-      if (refined[i].instance.score < p.acceptance_score) break;
+      if (refined[i].instance.score < p.acceptance_score) continue;
       if (accepted.size() >= static_cast<std::size_t>(p.max_instances)) break;
       const Eigen::Vector3f centre = refined[i].instance.camera_T_model * model->center_model;
       const bool conflict = std::any_of(accepted.begin(), accepted.end(), [&](std::size_t j) {

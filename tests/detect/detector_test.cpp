@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,11 +37,13 @@ struct Still {
   StaticScene scene;
   RgbdFrame frame;
 };
-Still MugOnTable(bool full_sensor, float distance_m = 0.9F, float yaw_deg = 40.0F) {  // 40°: the handle behind
+Still MugOnTable(bool full_sensor, float distance_m = 0.9F, float yaw_deg = 40.0F,  // 40°: the handle behind
+                 float camera_height_m = StaticSceneParams{}.camera_height_m) {
   const Models& models = SharedModels();
   StaticSceneParams params;
   params.distance_m = distance_m;
   params.yaw_deg = yaw_deg;
+  params.camera_height_m = camera_height_m;
   Still still;
   still.scene = MakeStaticScene(models.mug, params);
   FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{},
@@ -87,6 +90,37 @@ TEST(DetectorTest, FindsTheTurnAboutTheAxisWhenTheHandleFacesTheCamera) {
               0.003F)
         << "yaw " << yaw_deg;
   }
+}
+
+// Seen from its side (the camera 10 cm above the table, the touch study's view), a mug's
+// top and bottom look alike: the detector turns each instance over and keeps the upright
+// one (upright_bonus), with the table given and without a plane.
+TEST(DetectorTest, AMugSeenFromItsSideIsFoundStandingNotUpsideDown) {
+  const Models& models = SharedModels();
+  int n_upright = 0;
+  int n_detections = 0;
+  for (int i = 0; i < 8; ++i) {
+    const float yaw_deg = 45.0F * static_cast<float>(i);
+    const Still still = MugOnTable(true, 1.0F, yaw_deg, 0.1F);
+    const Eigen::Vector3f up_true = still.scene.camera_T_model.linear().col(2);
+    DetectParams no_plane;
+    no_plane.fit_ground_plane = false;
+    const std::optional<Plane> table = Plane{still.scene.table.n_camera, still.scene.table.d_m};
+    for (const std::optional<Plane>& ground : {table, std::optional<Plane>{}}) {
+      const DetectResult result = Detect(models.mug_model, still.frame, ground, no_plane);
+      ASSERT_TRUE(result.valid) << "yaw " << yaw_deg << ": " << result.reason;
+      ++n_detections;
+      const Pose& found = result.instances.front().camera_T_model;
+      const bool upright = found.linear().col(2).dot(up_true) > 0.95F;
+      n_upright += static_cast<int>(upright);
+      if (upright) {
+        EXPECT_LT(testing::AddSError(models.mug.vertices, found, still.scene.camera_T_model), 0.008F)
+            << "yaw " << yaw_deg << (ground ? ", table given" : ", no plane");
+      }
+    }
+  }
+  // (Without the turned-over candidates and the bonus: 6 of the 16 upside down.)
+  EXPECT_EQ(n_upright, n_detections);
 }
 
 TEST(DetectorTest, SameSeedSamePoseAndABufferReusingDetectorAgrees) {

@@ -17,7 +17,8 @@
 //     verified on the model's visible subsample;
 //  5. conflict resolution (hypotheses that explain the same pixels: keep the best), ICP
 //     (point-to-plane, KD-tree) on the best distinct ones, turns about the model's axes (a
-//     mug's handle), and a final verification, two-sided (scene cells near the model that it
+//     mug's handle) and half turns that turn it over (a mug's top for its bottom, ranked with
+//     upright_bonus), and a final verification, two-sided (scene cells near the model that it
 //     does not explain count against it), that ranks them. A refined hypothesis scoring
 //     early_stop_score ends the search early.
 // Deterministic in DetectParams::seed. Scores are shares of the model's visible points, so
@@ -106,7 +107,10 @@ struct DetectParams {
   int max_candidates = 48;                 // best fully verified hypotheses kept for conflict resolution
   int max_refinements = 8;                 // best distinct hypotheses refined by ICP at the end
   float turn_step_deg = 30.0F;             // refined instances are also tried turned about the model's axes
-                                           //   in these steps (a mug's handle); 360 = never
+                                           //   in these steps (a mug's handle), and turned over
+                                           //   (half turns about its x and y axes); 360 = neither
+  float upright_bonus = 0.1F;              // instances rank by score + this × (the model's z axis · up): of poses
+                                           //   depth cannot tell apart (a mug's top and bottom), the standing one
   int max_instances = 4;                   // instances returned
   float conflict_overlap = 0.3F;           // hypotheses sharing this share of supported pixels conflict
 
@@ -200,7 +204,11 @@ struct DetectParams {
     v("max_refinements", max_refinements, ParamRange{1, 1000},
       "best distinct hypotheses refined by ICP: more finds objects outscored before refinement, costs ~3 ms each");
     v("turn_step_deg", turn_step_deg, ParamRange{1.0, 360.0},
-      "refined instances are tried turned about the model's principal axes in these steps (near-symmetric objects); 360 = never");
+      "refined instances are tried turned about the model's principal axes in these steps (near-symmetric objects), "
+      "and turned over about its x and y axes; 360 = neither");
+    v("upright_bonus", upright_bonus, ParamRange{0.0, 1.0},
+      "instances rank by score + this × (the model's z axis · up: the ground plane's normal, else the camera's -y): "
+      "of poses depth cannot tell apart (a mug's top and bottom, seen from its side) the upright one wins; 0: score alone");
     v("max_instances", max_instances, ParamRange{1, 1000}, "most instances returned");
     v("conflict_overlap", conflict_overlap, ParamRange{0.0, 1.0},
       "hypotheses sharing this share of their supported pixels explain the same object");
@@ -239,7 +247,7 @@ struct DetectTimings {
 struct DetectResult {
   bool valid = false;          // at least one instance passed acceptance_score
   std::string reason;          // why not, when !valid
-  std::vector<DetectInstance> instances;  // best first
+  std::vector<DetectInstance> instances;  // best ranked first (score, upright preferred: upright_bonus)
   DetectTimings timings;
 
   bool has_ground_plane = false;
