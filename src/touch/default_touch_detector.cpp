@@ -67,13 +67,25 @@ void DefaultTouchDetector::RenderModel(const TouchInput& input, const CropRect& 
   }
 }
 
-// Whether the colour is one of the model's (a saturated hue within tolerance of one of its
-// hues; an unsaturated pixel says nothing and counts as the model's).
-static bool IsModelColor(const Rgb8& color, const std::vector<Hsv>& model_hues, const TouchParams& params) {
+// Whether the colour is saturated enough to carry a hue; whether that hue is one of the
+// model's (within tolerance of one of its hues); and whether its saturation is that colour's
+// too (skin is a paler red: of a red object's hue, not of its colour).
+struct ColorMatch {
+  bool has_hue = false;
+  bool model_hue = false;
+  bool model_color = false;
+};
+static ColorMatch MatchModelColor(const Rgb8& color, const std::vector<Hsv>& model_hues, const TouchParams& params) {
   const Hsv hsv = ToHsv(color);
-  if (hsv.s < params.color_min_saturation) return true;
-  return std::any_of(model_hues.begin(), model_hues.end(),
-                     [&](const Hsv& m) { return HueDistance(m.h, hsv.h) <= params.color_hue_tolerance; });
+  ColorMatch match;
+  if (hsv.s < params.color_min_saturation) return match;
+  match.has_hue = true;
+  for (const Hsv& m : model_hues) {
+    if (HueDistance(m.h, hsv.h) > params.color_hue_tolerance) continue;
+    match.model_hue = true;
+    match.model_color = match.model_color || std::abs(m.s - hsv.s) <= params.object_saturation_tolerance;
+  }
+  return match;
 }
 
 // Whether a point outside the silhouette has the depth of the model's surface a few pixels
@@ -95,6 +107,7 @@ void DefaultTouchDetector::Classify(const TouchInput& input) {
   const CropRect& r = model_depth_.rect;
   const std::size_t n = model_depth_.depth_m.size();
   kind_.assign(n, kNothing);
+  object_color_.assign(n, 0);
   measured_camera_.assign(n, Eigen::Vector3f::Zero());
   const bool color_cue = params_.use_color && frame.HasColor() && !model_hues_.empty() &&
                          frame.color.width == frame.depth.width && frame.color.height == frame.depth.height;
@@ -112,9 +125,13 @@ void DefaultTouchDetector::Classify(const TouchInput& input) {
         if (!ExplainedBySilhouette(x, y, z)) kind_[i] = kBeside;
       } else if (z < model_z - params_.surface_tolerance_m) {
         kind_[i] = kOccluder;
-      } else if (color_cue && z <= model_z + params_.surface_tolerance_m &&
-                 !IsModelColor(frame.color.at(x, y), model_hues_, params_)) {
-        kind_[i] = kColorOnly;  // on the surface by depth, but not the object's colour: the finger on it
+      } else if (color_cue && z <= model_z + params_.surface_tolerance_m) {
+        // On the surface by depth, but of no model hue: the finger on it.
+        const ColorMatch match = MatchModelColor(frame.color.at(x, y), model_hues_, params_);
+        if (match.has_hue && !match.model_hue) kind_[i] = kColorOnly;
+      }
+      if (color_cue && (kind_[i] == kBeside || kind_[i] == kOccluder)) {
+        object_color_[i] = static_cast<std::uint8_t>(MatchModelColor(frame.color.at(x, y), model_hues_, params_).model_color);
       }
     }
   }
@@ -142,6 +159,7 @@ bool DefaultTouchDetector::SelectFinger() {
       if (kind_[static_cast<std::size_t>(i)] == kOccluder) ++candidate.n_over;
       // Pixels in front of the surface or beside it count; colour-only ones join, do not count.
       if (kind_[static_cast<std::size_t>(i)] != kColorOnly) ++candidate.size;
+      candidate.n_object_color += object_color_[static_cast<std::size_t>(i)];
       const float z = measured_camera_[static_cast<std::size_t>(i)].z();
       const int nx[4] = {x - 1, x + 1, x, x};
       const int ny[4] = {y, y, y - 1, y + 1};
@@ -158,6 +176,9 @@ bool DefaultTouchDetector::SelectFinger() {
     }
     candidate.end = members_.size();
     if (candidate.size < params_.min_finger_px || (candidate.n_over == 0 && !near_silhouette)) continue;
+    if (static_cast<float>(candidate.n_object_color) > params_.max_object_color_share * static_cast<float>(candidate.size)) {
+      continue;  // the object's own edge outside the rendered one
+    }
     candidates_.push_back(candidate);
   }
   // The finger is the region with the most pixels in front of the surface (then the largest)

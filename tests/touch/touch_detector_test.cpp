@@ -159,6 +159,55 @@ TEST(TouchDetectorTest, DefaultTakesTheFingerThatReachesTheObjectNotAHandInFront
   EXPECT_LT((*result.contact_model_m - target_model).norm(), 0.005F) << result.contact_model_m->transpose();
 }
 
+// With the pose 6 mm off sideways, a strip of the mug's own side lies outside the rendered
+// silhouette, at the surface's depth: a region of the mug's colour, which is no finger. A
+// finger touching the mug beside that strip still is.
+TEST(TouchDetectorTest, DefaultTakesNoFingerFromTheObjectsOwnEdgeOutsideAnOffPose) {
+  const Mesh mug = MakeMug();
+  const PreparedModel model = Prepare(mug);
+  const Mesh hand = MakeHandMesh();
+  Pose camera_T_model = Pose::Identity();  // the mug upright, its model y away from the camera
+  camera_T_model.linear() << 1.0F, 0.0F, 0.0F, 0.0F, 0.0F, -1.0F, 0.0F, 1.0F, 0.0F;
+  camera_T_model.translation() = Eigen::Vector3f(0.0F, 0.05F, 1.0F);
+  Pose tracked = camera_T_model;
+  tracked.translation().x() += 0.006F;
+  const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
+
+  TouchInput input;
+  input.model = &model;
+  input.mesh = &mug;
+  input.camera_T_model = tracked;
+  const RgbdFrame mug_only = IdealFrame({mug_object});
+  input.frame = &mug_only;
+  const auto plain = [](TouchParams params) {
+    params.min_down_frames = 1;
+    return MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{});
+  };
+  const auto detector = plain(TouchParams{});
+  const TouchResult alone = detector->Update(input);
+  EXPECT_FALSE(alone.finger_found) << "gap " << alone.gap_m;
+  EXPECT_FALSE(alone.touching);
+  // (The rule off: the mug's edge is taken for a finger touching it.)
+  TouchParams no_rule;
+  no_rule.max_object_color_share = 1.0F;
+  EXPECT_TRUE(plain(no_rule)->Update(input).touching);
+
+  // A finger on the mug's front, 2 cm right of its axis, 5 cm above its bottom.
+  const CameraIntrinsics kinect = CameraIntrinsics::KinectV1();
+  const Eigen::Vector2f target_px = kinect.Project(camera_T_model * Eigen::Vector3f(0.02F, -0.03F, 0.05F));
+  const int u = static_cast<int>(std::lround(target_px.x()));
+  const int v = static_cast<int>(std::lround(target_px.y()));
+  const Eigen::Vector3f target_camera = kinect.Unproject(static_cast<float>(u), static_cast<float>(v), mug_only.DepthAtM(u, v));
+  const Pose camera_T_hand =
+      HandPoseForFingertip(target_camera, Eigen::Vector3f(-0.4F, 0.3F, 0.9F), 0.0F, HandParams{}, Eigen::Vector3f::UnitX());
+  const RgbdFrame touched = IdealFrame({mug_object, SceneObject{&hand, camera_T_hand, Rgb8{225, 170, 140}, 2}});
+  input.frame = &touched;
+  const TouchResult result = plain(TouchParams{})->Update(input);
+  ASSERT_TRUE(result.finger_found);
+  EXPECT_TRUE(result.touching) << "gap " << result.gap_m;
+  EXPECT_LT((result.fingertip_camera_m - target_camera).norm(), 0.02F) << result.fingertip_camera_m.transpose();
+}
+
 RgbdFrame EmptyScene() {
   RgbdFrame frame;
   frame.intrinsics = CameraIntrinsics::KinectV1();

@@ -34,6 +34,7 @@ class DefaultTouchDetector final : public TouchDetector {
     std::size_t end = 0;
     int n_over = 0;        // pixels in front of the rendered surface
     int size = 0;          // pixels in front of it or beside its silhouette
+    int n_object_color = 0;  // of them, pixels of a model colour (hue and saturation)
     bool reaches = false;  // some of its points within search_radius_m of the surface (worked out when it matters)
   };
 
@@ -60,6 +61,7 @@ class DefaultTouchDetector final : public TouchDetector {
   std::vector<Eigen::Vector3f> surface_camera_;   // rendered surface points of the crop (zero where none)
   std::vector<Eigen::Vector3f> measured_camera_;  // measured points of the crop (z = 0 where none)
   std::vector<std::uint8_t> kind_;                // per crop pixel: see Classify
+  std::vector<std::uint8_t> object_color_;        // per crop pixel: 1 where it has a model colour
   std::vector<int> component_;                    // per crop pixel: region index or -1
   std::vector<int> members_;                      // the regions' crop pixels, region after region
   std::vector<Candidate> candidates_;

@@ -13,7 +13,9 @@
 //   Colour is a second cue only: pixels within the surface's depth band whose hue is none
 //   of the model's vertex colours' hues join the finger's region (connectivity) but not the
 //   fingertip fit, and a region needs min_finger_px pixels measured in front of the surface
-//   (so a mug of two colours, whose blended seam is no model hue, is no finger). Hysteresis
+//   (so a mug of two colours, whose blended seam is no model hue, is no finger); a region
+//   mostly of the model's hue is the object itself outside its rendered silhouette (the
+//   tracked pose a millimetre off), no finger. Hysteresis
 //   (enter/leave gaps) and minimum frame counts turn the raw contact into `touching`;
 //   while a touch is pending or held the contact point is smoothed.
 // - kThesis (ThesisTouchDetector): the thesis' pipeline as published, as a baseline.
@@ -77,6 +79,9 @@ struct TouchParams {
   bool use_color = true;                // colour as the second cue (needs the frame's colour and mesh colours)
   float color_hue_tolerance = 0.08F;    // hue distance (0-1 circle) beyond which a pixel is not the model's colour
   float color_min_saturation = 0.15F;   // less saturated pixels or model colours carry no usable hue
+  float max_object_color_share = 0.5F;  // a region more of whose pixels than this have a model colour is the
+                                        //   object itself off the pose (an edge a millimetre out), no finger
+  float object_saturation_tolerance = 0.2F;  // a model colour: its hue, and its saturation within this
   float contact_smoothing = 0.5F;       // share of the previous contact point kept while touching
 
   template <class Visitor>
@@ -116,6 +121,12 @@ struct TouchParams {
     v("use_color", use_color, ParamRange{}, "colour as the second cue (hue against the model's rendered vertex colours)");
     v("color_hue_tolerance", color_hue_tolerance, ParamRange{0.0, 0.5}, "hue distance beyond which a pixel is not the model's colour");
     v("color_min_saturation", color_min_saturation, ParamRange{0.0, 1.0}, "pixels or model colours less saturated carry no hue");
+    v("max_object_color_share", max_object_color_share, ParamRange{0.0, 1.0},
+      "a region with more of its pixels of a model colour is the object itself seen off the tracked pose (its rim or "
+      "edge a millimetre outside the rendered one), not a finger: lower rejects more, risks a finger of the object's colour; 1: never");
+    v("object_saturation_tolerance", object_saturation_tolerance, ParamRange{0.0, 1.0},
+      "a pixel has a model colour when its hue is within color_hue_tolerance of it and its saturation within this "
+      "(skin is a paler red than a red mug)");
     v("contact_smoothing", contact_smoothing, ParamRange{0.0, 0.99},
       "share of the previous contact point kept while touching: steadier, lags more");
   }
