@@ -14,8 +14,8 @@
 //   of the model's vertex colours' hues join the finger's region (connectivity) but not the
 //   fingertip fit, and a region needs min_finger_px pixels measured in front of the surface
 //   (so a mug of two colours, whose blended seam is no model hue, is no finger); a region
-//   mostly of the model's hue is the object itself outside its rendered silhouette (the
-//   tracked pose a millimetre off), no finger. Hysteresis
+//   mostly of a model colour (its hue and saturation) is the object itself outside its
+//   rendered silhouette (the tracked pose a millimetre off), no finger. Hysteresis
 //   (enter/leave gaps) and minimum frame counts turn the raw contact into `touching`;
 //   while a touch is pending or held the contact point is smoothed.
 // - kThesis (ThesisTouchDetector): the thesis' pipeline as published, as a baseline.
