@@ -680,7 +680,6 @@ struct Detector::Impl {
     const float rank = Rank(r);
     const auto n_steps = static_cast<int>(std::floor(360.0F / params.turn_step_deg + 1e-3F));
     float best_rank = rank;
-    float best_score = r.instance.score;
     Pose best_pose = pose;
     for (int axis = 0; axis < 3; ++axis) {
       for (int k = 1; k < n_steps; ++k) {
@@ -696,23 +695,22 @@ struct Detector::Impl {
                             params.unexplained_weight * Unexplained(turned);
         if (Rank(turned, score) > best_rank) {
           best_rank = Rank(turned, score);
-          best_score = score;
           best_pose = turned;
         }
       }
     }
+    // Each tried pose keeps the instance's raw score (score_before_icp) as its own.
+    const float raw_score = r.instance.score_before_icp;
     std::vector<Refined> tried;
-    if (!(best_pose.matrix() == pose.matrix())) tried.push_back(RefineCandidate(best_pose, best_score, r.order, cloud));
+    if (!(best_pose.matrix() == pose.matrix())) tried.push_back(RefineCandidate(best_pose, raw_score, r.order, cloud));
     const Eigen::Vector3f visible_centroid = VisibleCentroid(pose);
     for (const Eigen::Vector3f& axis_model : {Eigen::Vector3f::UnitX().eval(), Eigen::Vector3f::UnitY().eval()}) {
       Pose turned_over = Turned(pose, axis_model, std::numbers::pi_v<float>);
       turned_over.translation() += visible_centroid - VisibleCentroid(turned_over);
-      tried.push_back(RefineCandidate(turned_over, r.instance.score, r.order, cloud));
+      tried.push_back(RefineCandidate(turned_over, raw_score, r.order, cloud));
     }
     for (Refined& t : tried) {
-      if (!(Rank(t) > Rank(r))) continue;
-      t.instance.score_before_icp = r.instance.score_before_icp;
-      r = std::move(t);
+      if (Rank(t) > Rank(r)) r = std::move(t);
     }
   }
 
