@@ -41,6 +41,7 @@ void DefaultTouchDetector::Reset() {
   up_count_ = 0;
   missing_count_ = 0;
   smoothed_contact_model_m_.reset();
+  down_contacts_model_m_.clear();
   radius_history_.clear();
 }
 
@@ -474,6 +475,27 @@ void DefaultTouchDetector::MeasureFinger(TouchResult& result) {
   if (centre_distance < params_.search_radius_m) result.contact_model_m = surface_point;
 }
 
+// The pending touch's contact, once it has settled: the median (per coordinate) of the last
+// min_down_frames contact points, when each lies within max_down_spread_m of it, or after
+// 3 × min_down_frames contact frames in any case; else none.
+std::optional<Eigen::Vector3f> DefaultTouchDetector::SettledContact() const {
+  const auto n = static_cast<std::size_t>(params_.min_down_frames);
+  if (down_contacts_model_m_.size() < n) return std::nullopt;
+  Eigen::Vector3f median;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<float> values;
+    for (std::size_t k = down_contacts_model_m_.size() - n; k < down_contacts_model_m_.size(); ++k) {
+      values.push_back(down_contacts_model_m_[k](axis));
+    }
+    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(n / 2), values.end());
+    median(axis) = values[n / 2];
+  }
+  const bool settled = std::all_of(down_contacts_model_m_.end() - static_cast<std::ptrdiff_t>(n), down_contacts_model_m_.end(),
+                                   [&](const Eigen::Vector3f& p) { return (p - median).norm() <= params_.max_down_spread_m; });
+  if (settled || down_count_ >= 3 * params_.min_down_frames) return median;
+  return std::nullopt;
+}
+
 void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult& result) {
   const float limit = touching_ ? params_.leave_gap_m : params_.enter_gap_m;
   result.contact = result.finger_found && result.gap_m <= limit;
@@ -486,10 +508,20 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
   }
   if (!touching_) {
     down_count_ = result.contact ? down_count_ + 1 : 0;
+    if (!result.contact) {
+      down_contacts_model_m_.clear();
+    } else if (result.contact_model_m) {
+      down_contacts_model_m_.push_back(*result.contact_model_m);
+    }
     if (down_count_ >= params_.min_down_frames) {
-      touching_ = true;
-      up_count_ = 0;
-      missing_count_ = 0;
+      const std::optional<Eigen::Vector3f> settled = SettledContact();
+      if (settled || down_contacts_model_m_.empty()) {
+        touching_ = true;
+        up_count_ = 0;
+        missing_count_ = 0;
+        if (settled) smoothed_contact_model_m_ = settled;
+        down_contacts_model_m_.clear();
+      }
     }
   } else if (result.contact) {
     up_count_ = 0;

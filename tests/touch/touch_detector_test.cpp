@@ -208,6 +208,68 @@ TEST(TouchDetectorTest, DefaultTakesNoFingerFromTheObjectsOwnEdgeOutsideAnOffPos
   EXPECT_LT((result.fingertip_camera_m - target_camera).norm(), 0.02F) << result.fingertip_camera_m.transpose();
 }
 
+// One frame's contact far from the others (the finger seen elsewhere, or the pose off, for a
+// frame) does not start a touch, nor pull its contact: the touch waits until the contact
+// points of min_down_frames frames agree, and starts at their median.
+TEST(TouchDetectorTest, DefaultStartsATouchWhereItsContactSettledNotAtAnOutlier) {
+  const Mesh mug = MakeMug();
+  const PreparedModel model = Prepare(mug);
+  const Mesh hand = MakeHandMesh();
+  Pose camera_T_model = Pose::Identity();  // the mug upright, its model y away from the camera
+  camera_T_model.linear() << 1.0F, 0.0F, 0.0F, 0.0F, 0.0F, -1.0F, 0.0F, 1.0F, 0.0F;
+  camera_T_model.translation() = Eigen::Vector3f(0.0F, 0.05F, 1.0F);
+  const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
+  const RgbdFrame mug_only = IdealFrame({mug_object});
+  const CameraIntrinsics kinect = CameraIntrinsics::KinectV1();
+  // The finger on the mug's front 2 cm right of its axis (A) or 2 cm left and 3 cm higher (B).
+  const auto touching_at = [&](const Eigen::Vector3f& on_model, Eigen::Vector3f& target_model) {
+    const Eigen::Vector2f px = kinect.Project(camera_T_model * on_model);
+    const int u = static_cast<int>(std::lround(px.x()));
+    const int v = static_cast<int>(std::lround(px.y()));
+    const Eigen::Vector3f target_camera = kinect.Unproject(static_cast<float>(u), static_cast<float>(v), mug_only.DepthAtM(u, v));
+    target_model = camera_T_model.inverse(Eigen::Isometry) * target_camera;
+    const Pose camera_T_hand =
+        HandPoseForFingertip(target_camera, Eigen::Vector3f(-0.4F, 0.3F, 0.9F), 0.0F, HandParams{}, Eigen::Vector3f::UnitX());
+    return IdealFrame({mug_object, SceneObject{&hand, camera_T_hand, Rgb8{225, 170, 140}, 2}});
+  };
+  Eigen::Vector3f a_model;
+  Eigen::Vector3f b_model;
+  const RgbdFrame at_a = touching_at(Eigen::Vector3f(0.02F, -0.03F, 0.04F), a_model);
+  const RgbdFrame at_b = touching_at(Eigen::Vector3f(-0.02F, -0.03F, 0.07F), b_model);
+  ASSERT_GT((a_model - b_model).norm(), 0.03F);
+  const std::vector<const RgbdFrame*> sequence = {&at_a, &at_a, &at_b, &at_a, &at_a, &at_a, &at_a};
+
+  // The frame and contact of the first touching result, with max_down_spread_m as given.
+  const auto first_touch = [&](float max_down_spread_m, Eigen::Vector3f& contact_model) {
+    TouchParams params;
+    params.max_down_spread_m = max_down_spread_m;
+    const auto detector = MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{});
+    TouchInput input;
+    input.model = &model;
+    input.mesh = &mug;
+    input.camera_T_model = camera_T_model;
+    for (std::size_t i = 0; i < sequence.size(); ++i) {
+      input.frame = sequence[i];
+      const TouchResult result = detector->Update(input);
+      EXPECT_TRUE(result.contact) << "frame " << i << ": gap " << result.gap_m;
+      if (result.touching && result.contact_model_m) {
+        contact_model = *result.contact_model_m;
+        return static_cast<int>(i);
+      }
+    }
+    return -1;
+  };
+  Eigen::Vector3f settled;
+  const int settled_frame = first_touch(TouchParams{}.max_down_spread_m, settled);
+  EXPECT_EQ(settled_frame, 5) << "the first three frames with A alone";
+  EXPECT_LT((settled - a_model).norm(), 0.005F) << settled.transpose() << " against A " << a_model.transpose();
+  // Any spread allowed: the touch starts with the outlier's frame, still at the median (A), not
+  // at the smoothed contact of those frames (between A and B).
+  Eigen::Vector3f unsettled;
+  EXPECT_EQ(first_touch(1.0F, unsettled), 2);
+  EXPECT_LT((unsettled - a_model).norm(), 0.005F) << unsettled.transpose();
+}
+
 RgbdFrame EmptyScene() {
   RgbdFrame frame;
   frame.intrinsics = CameraIntrinsics::KinectV1();

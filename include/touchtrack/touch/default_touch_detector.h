@@ -52,6 +52,7 @@ class DefaultTouchDetector final : public TouchDetector {
   [[nodiscard]] float FingerRadius() const;
   void MeasureRadius(const std::vector<Eigen::Vector3f>& tip, const Eigen::Vector3f& centre, float radius);
   void MeasureFinger(TouchResult& result);
+  [[nodiscard]] std::optional<Eigen::Vector3f> SettledContact() const;
   void ApplyHysteresis(const TouchInput& input, TouchResult& result);
 
   TouchParams params_;
@@ -80,6 +81,7 @@ class DefaultTouchDetector final : public TouchDetector {
   int up_count_ = 0;
   int missing_count_ = 0;
   std::optional<Eigen::Vector3f> smoothed_contact_model_m_;
+  std::vector<Eigen::Vector3f> down_contacts_model_m_;  // raw contact points of the pending touch's frames (newest last)
   std::vector<float> radius_history_;  // the finger's measured radii, this sequence
 };
 

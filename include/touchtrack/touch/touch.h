@@ -16,8 +16,9 @@
 //   (so a mug of two colours, whose blended seam is no model hue, is no finger); a region
 //   mostly of a model colour (its hue and saturation) is the object itself outside its
 //   rendered silhouette (the tracked pose a millimetre off), no finger. Hysteresis
-//   (enter/leave gaps) and minimum frame counts turn the raw contact into `touching`;
-//   while a touch is pending or held the contact point is smoothed.
+//   (enter/leave gaps) and minimum frame counts turn the raw contact into `touching`; a
+//   touch starts once the contact points of its first frames agree, at their median (so a
+//   stray frame names no zone); while a touch is pending or held the contact is smoothed.
 // - kThesis (ThesisTouchDetector): the thesis' pipeline as published, as a baseline.
 //
 // Camera frame: OpenCV; model frame of the PreparedModel; metres.
@@ -74,6 +75,7 @@ struct TouchParams {
   float enter_gap_m = 0.004F;           // raw contact: the fitted sphere's gap to the surface at most this
   float leave_gap_m = 0.007F;           // a touch ends once the gap exceeds this (hysteresis)
   int min_down_frames = 3;              // consecutive contact frames before touching (a hover's noise rarely lasts 3)
+  float max_down_spread_m = 0.01F;      // ... and their contact points this close to their median (the contact settled)
   int min_up_frames = 2;                // consecutive non-contact frames before a touch ends
   int max_missing_frames = 3;           // frames a held touch survives without a finger seen
   bool use_color = true;                // colour as the second cue (needs the frame's colour and mesh colours)
@@ -116,6 +118,9 @@ struct TouchParams {
     v("leave_gap_m", leave_gap_m, ParamRange{-0.05, 0.1},
       "a touch continues while the gap is at most this (≥ enter_gap_m): larger holds through noise");
     v("min_down_frames", min_down_frames, ParamRange{1, 1000}, "consecutive contact frames before a touch starts: more is later");
+    v("max_down_spread_m", max_down_spread_m, ParamRange{0.0, 1.0},
+      "a touch starts once the contact points of those frames are this close to their median (one frame's outlier or a "
+      "finger still sliding over the rim waits; after 3 × min_down_frames it starts anyway), and its zone is that median's");
     v("min_up_frames", min_up_frames, ParamRange{1, 1000}, "consecutive non-contact frames before a touch ends");
     v("max_missing_frames", max_missing_frames, ParamRange{0, 1000}, "frames a touch survives with no finger seen");
     v("use_color", use_color, ParamRange{}, "colour as the second cue (hue against the model's rendered vertex colours)");
