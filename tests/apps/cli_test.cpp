@@ -84,7 +84,7 @@ TEST(CliTest, ParamsListsEveryStageAndRejectsUnknownOnes) {
   CommandRun run = RunTouchtrack("params");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("[scene.unproject]"), std::string::npos);
-  EXPECT_NE(run.out.find("  min_depth_m (float, default 0.4, range [0, 20])"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("  min_depth_m (float, default 0.2, range [0, 20])"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("[scene.pca_normals]"), std::string::npos);
   run = RunTouchtrack("params scene.unproject");
   ASSERT_EQ(run.exit_code, 0);

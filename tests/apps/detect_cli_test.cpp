@@ -1,6 +1,7 @@
-// `touchtrack detect` on simulated BOP scenes and the real pcl-milk frame: the printed pose,
+// `touchtrack detect` on simulated BOP scenes and the real pcl-milk and m3t-realsense frames: the printed pose,
 // the BOP results CSV against the scene's truth, the JSON lines, the preview and the model
 // cache; bad input is one line and exit code 2.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -192,6 +193,40 @@ TEST_F(DetectCliTest, FindsTheMilkCartonInTheRealKinectFrame) {
   EXPECT_LT((row.t_mm - 1000.0 * camera_T_model.translation().cast<double>()).norm(), 10.0) << lines[1];
   const double cos_angle = ((row.R.transpose() * camera_T_model.linear().cast<double>()).trace() - 1.0) / 2.0;
   EXPECT_GT(cos_angle, std::cos(5.0 * M_PI / 180.0)) << lines[1];
+}
+
+// The shampoo bottle of the real RealSense pair (m3t-realsense, 0.37–0.50 m away, a real
+// product against its mesh): found within 10 mm and 10° of the reference pose in both frames
+// with the verification's tolerances for such close range and model (the defaults are the
+// Kinect v1's at 0.6–1.5 m). The triangle beside it is not asserted: about 90 % of its visible
+// surface has no depth in these frames (docs/results/detection.md).
+TEST_F(DetectCliTest, FindsTheBottleInTheRealRealSenseFrames) {
+  const fs::path data = touchtrack::testing::SharedDataDir() / "real" / "m3t-realsense";
+  TOUCHTRACK_REQUIRE_PATH(data);
+  const CommandRun run = Run("detect --model " + Quoted(data / "models" / "obj_000002.ply") + " --input " +
+                             Quoted(data / "test" / "000001") + " --all-frames --no-cache --bop-csv " +
+                             Quoted(dir_ / "bottle.csv") +
+                             " --set detect.depth_tolerance_m=0.005 --set detect.noise_sigma_m=0.002");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<std::string> lines = Lines(touchtrack::testing::ReadFile(dir_ / "bottle.csv"));
+  const std::unique_ptr<SequenceReader> truth = OpenSequence(data / "test" / "000001");
+  for (std::size_t position = 0; position < 2; ++position) {
+    const long im_id = 200 + static_cast<long>(position);
+    SCOPED_TRACE("frame " + std::to_string(im_id));
+    const auto best = std::find_if(lines.begin() + 1, lines.end(), [&](const std::string& line) {
+      return ParseBopRow(line).im_id == im_id;  // rows of a frame are ranked: its first is the best
+    });
+    ASSERT_NE(best, lines.end()) << run.out;
+    const BopRow row = ParseBopRow(*best);
+    EXPECT_EQ(row.obj_id, 2);
+    Pose camera_T_model = Pose::Identity();
+    for (const GroundTruthPose& pose : truth->ObjectGroundTruth(position)) {
+      if (pose.obj_id == 2) camera_T_model = pose.camera_T_model;
+    }
+    EXPECT_LT((row.t_mm - 1000.0 * camera_T_model.translation().cast<double>()).norm(), 10.0) << *best;
+    const double cos_angle = ((row.R.transpose() * camera_T_model.linear().cast<double>()).trace() - 1.0) / 2.0;
+    EXPECT_GT(cos_angle, std::cos(10.0 * M_PI / 180.0)) << *best;
+  }
 }
 
 }  // namespace

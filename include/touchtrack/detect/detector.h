@@ -50,7 +50,7 @@ struct DetectParams {
   std::uint64_t seed = 1;  // every draw of the search
 
   // Scene.
-  float min_depth_m = 0.4F;             // nearer measurements are ignored
+  float min_depth_m = 0.2F;             // nearer measurements are ignored (RealSense D400: from ~0.2 m; Kinect v1 ~0.5 m)
   float max_depth_m = 4.0F;             // farther ones too
   bool fit_ground_plane = true;         // when no plane is given, fit one (GroundPlaneParams defaults, this seed)
   float ground_tolerance_m = 0.008F;    // points less than this (+ the depth noise) above the plane are ground

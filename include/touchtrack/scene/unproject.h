@@ -14,7 +14,7 @@ namespace touchtrack {
 struct UnprojectParams {
   static constexpr std::string_view kStage = "scene.unproject";
 
-  float min_depth_m = 0.4F;   // nearer measurements are dropped (Kinect v1 returns data from ~0.5 m)
+  float min_depth_m = 0.2F;   // nearer measurements are dropped (Kinect v1 returns data from ~0.5 m, RealSense D400 from ~0.2 m)
   float max_depth_m = 4.0F;   // farther ones are dropped; the depth step grows as z², so far data is coarse
   bool compute_normals = true;  // normals cost time; the tracker needs them, `info` does not
   int normal_step_px = 2;     // neighbour offset for normals: larger smooths noise but blurs edges
