@@ -216,7 +216,7 @@ TEST(DetectorTest, NothingToFindIsNotValidWithTheReason) {
   dark.depth = DepthImage(640, 480);
   const DetectResult no_depth = detector.Detect(dark);
   EXPECT_FALSE(no_depth.valid);
-  EXPECT_EQ(no_depth.reason, "no depth in range [0.4, 4] m");
+  EXPECT_EQ(no_depth.reason, "no depth in range [0.2, 4] m");
   EXPECT_TRUE(no_depth.instances.empty());
   // The table alone: nothing above the ground plane.
   StaticSceneParams params;

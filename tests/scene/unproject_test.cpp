@@ -179,14 +179,14 @@ TEST(UnprojectTest, SphereNormalsAreRadial) {
 
 TEST(UnprojectTest, DepthOutsideTheRangeIsDropped) {
   RgbdFrame frame = FrameFromDepth(6, 1, [](const Eigen::Vector3f&) { return 0.0F; }, 0.001F);
-  const std::uint16_t raw_mm[6] = {399, 400, 2000, 4000, 4001, 0};
+  const std::uint16_t raw_mm[6] = {199, 200, 2000, 4000, 4001, 0};
   for (int x = 0; x < 6; ++x) frame.depth.at(x, 0) = raw_mm[x];
-  UnprojectParams params;  // [0.4, 4.0] m
+  UnprojectParams params;  // [0.2, 4.0] m
   const UnprojectResult result = Unproject(frame, params);
   EXPECT_EQ(result.n_pixels, 6U);
   ASSERT_EQ(result.n_in_range, 3U);
   EXPECT_EQ(result.cloud_camera.pixel_index, (std::vector<std::int32_t>{1, 2, 3}));
-  EXPECT_FLOAT_EQ(result.cloud_camera.points[0].z(), 0.4F);
+  EXPECT_FLOAT_EQ(result.cloud_camera.points[0].z(), 0.2F);
   EXPECT_FLOAT_EQ(result.cloud_camera.points[2].z(), 4.0F);
 
   params.min_depth_m = 1.0F;
