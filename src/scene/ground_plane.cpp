@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,38 @@ Plane PlaneFromPixels(const RgbdFrame& frame, const std::array<Eigen::Vector2i, 
   return OrientedPlane(normal.normalized(), p_camera[0]);
 }
 
+namespace {
+
+// How far the points within inlier_distance_m of the plane span across it: the 5th–95th
+// percentile range along the narrower principal direction of the plane (0 with < 3 of them).
+float InlierExtentM(const std::vector<Eigen::Vector3f>& points, const Plane& plane, float inlier_distance_m) {
+  std::vector<Eigen::Vector3f> inliers;
+  for (const Eigen::Vector3f& p : points) {
+    if (std::abs(plane.SignedDistanceM(p)) <= inlier_distance_m) inliers.push_back(p);
+  }
+  if (inliers.size() < 3) return 0.0F;
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+  for (const Eigen::Vector3f& p : inliers) mean += p;
+  mean /= static_cast<float>(inliers.size());
+  Eigen::Matrix3f scatter = Eigen::Matrix3f::Zero();
+  for (const Eigen::Vector3f& p : inliers) scatter += (p - mean) * (p - mean).transpose();
+  // The scatter's eigenvectors, ascending: the first is about the normal, the second the
+  // narrower direction within the plane.
+  const Eigen::Vector3f across = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f>(scatter).eigenvectors().col(1);
+  std::vector<float> offsets;
+  offsets.reserve(inliers.size());
+  for (const Eigen::Vector3f& p : inliers) offsets.push_back((p - mean).dot(across));
+  const auto at = [&](std::size_t percent) {
+    const auto k = static_cast<std::ptrdiff_t>(percent * (offsets.size() - 1) / 100);
+    std::nth_element(offsets.begin(), offsets.begin() + k, offsets.end());
+    return offsets[static_cast<std::size_t>(k)];
+  };
+  const float low = at(5);
+  return at(95) - low;
+}
+
+}  // namespace
+
 GroundPlaneResult FitGroundPlane(const PointCloud& cloud_camera, const GroundPlaneParams& params) {
   GroundPlaneResult result;
   const std::vector<Eigen::Vector3f>& points = cloud_camera.points;
@@ -204,6 +237,14 @@ GroundPlaneResult FitGroundPlane(const PointCloud& cloud_camera, const GroundPla
     result.reason += std::to_string(points.size());
     result.reason += " points, below min_inlier_fraction ";
     result.reason += std::to_string(params.min_inlier_fraction);
+    return result;
+  }
+  result.extent_m = InlierExtentM(sample, best, params.inlier_distance_m);
+  if (result.extent_m < params.min_extent_m) {
+    std::ostringstream reason;
+    reason << "the best plane's points span " << result.extent_m << " m across, below min_extent_m "
+           << params.min_extent_m << " (a strip, as a table seen edge-on: its tilt is undetermined); no plane";
+    result.reason = reason.str();
     return result;
   }
   result.valid = true;

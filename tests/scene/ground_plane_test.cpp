@@ -182,6 +182,34 @@ TEST(FitGroundPlaneTest, PrefersTheSupportingPlaneOverALargerWall) {
   EXPECT_LT(AngleDeg(wall_fit.plane.n_camera, wall.n_camera), 0.5F);
 }
 
+// The camera 5 cm above the table, as the thesis' Kinect stood on it: the sensor measures the
+// table only as a narrow strip, whose tilt about its length is noise. That is no plane (the
+// detector then falls back to the camera's up), rather than a wrong one that cuts the mug away.
+TEST(FitGroundPlaneTest, ATableSeenEdgeOnIsNoPlaneWithAReason) {
+  const Mesh mug = MakeMug();
+  StaticSceneParams params;
+  params.camera_height_m = 0.05F;
+  const StaticScene scene = MakeStaticScene(mug, params);
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  const RgbdFrame frame = simulator.Simulate({SceneObject{&mug, scene.camera_T_model, Rgb8{25, 40, 110}, 1}}, {scene.table}, 0, 0.0);
+  const PointCloud cloud = Unproject(frame).cloud_camera;
+  const GroundPlaneResult fit = FitGroundPlane(cloud);
+  EXPECT_FALSE(fit.valid) << "a plane " << AngleDeg(fit.plane.n_camera, scene.table.n_camera) << "° off the table";
+  EXPECT_LT(fit.extent_m, GroundPlaneParams{}.min_extent_m);
+  EXPECT_NE(fit.reason.find("below min_extent_m"), std::string::npos) << fit.reason;
+  // The check off: a plane is reported, its normal far off the table's.
+  GroundPlaneParams any_extent;
+  any_extent.min_extent_m = 0.0F;
+  const GroundPlaneResult strip = FitGroundPlane(cloud, any_extent);
+  ASSERT_TRUE(strip.valid) << strip.reason;
+  EXPECT_GT(AngleDeg(strip.plane.n_camera, scene.table.n_camera), 10.0F);
+  // From 50 cm above, the same table spans far more than min_extent_m.
+  const TableScene high = MakeTableScene(true);
+  const GroundPlaneResult table = FitGroundPlane(Unproject(high.frame).cloud_camera);
+  ASSERT_TRUE(table.valid) << table.reason;
+  EXPECT_GT(table.extent_m, 5.0F * GroundPlaneParams{}.min_extent_m);
+}
+
 TEST(FitGroundPlaneTest, TooFewPointsIsNoPlaneWithAReason) {
   PointCloud cloud;
   cloud.points = {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(1, 0, 1)};

@@ -66,6 +66,8 @@ struct GroundPlaneParams {
   float up_weight = 2.0F;            // a plane's score is its inliers × (1 + up_weight × max(0, −n_y)):
                                      // planes facing up in the image (tables, floors) beat walls
   float min_inlier_fraction = 0.05F; // the best plane must hold this share of the points, else no plane
+  float min_extent_m = 0.1F;         // and its points must span this much across (5th–95th percentile, in both
+                                     // directions of the plane), else its tilt is undetermined: no plane
   int n_refine_iterations = 2;       // least-squares refits on the inliers of the whole cloud
 
   template <class Visitor>
@@ -80,6 +82,9 @@ struct GroundPlaneParams {
       "preference for planes facing up in the image (tables) over walls; 0 = largest plane wins");
     v("min_inlier_fraction", min_inlier_fraction, ParamRange{0.0, 1.0},
       "share of the points the plane must hold, else no plane is reported");
+    v("min_extent_m", min_extent_m, ParamRange{0.0, 10.0},
+      "the plane's points must span this much in both directions of the plane (5th-95th percentile), else no plane: "
+      "a table seen edge-on (the camera a few cm above it) is a strip, and a strip fixes no tilt about its length");
     v("n_refine_iterations", n_refine_iterations, ParamRange{0, 20}, "least-squares refits on all inliers");
   }
 };
@@ -90,13 +95,15 @@ struct GroundPlaneResult {
   Plane plane;                   // oriented towards the camera
   std::size_t n_points = 0;      // points of the cloud
   std::size_t n_inliers = 0;     // of the whole cloud within inlier_distance_m of the refined plane
+  float extent_m = 0.0F;         // how far its inliers span across (the narrower in-plane direction, 5th–95th percentile)
   float rms_m = 0.0F;            // RMS distance of the inliers to the plane
 };
 
 // The dominant supporting plane of `cloud_camera` (camera frame): the RANSAC plane with the
 // best score (inliers weighted towards planes that face up in the image), refined by
 // least squares. Deterministic in params.seed. !valid with a reason when the cloud has
-// fewer than 3 points or no plane holds min_inlier_fraction of them.
+// fewer than 3 points, no plane holds min_inlier_fraction of them, or the best one's points
+// span less than min_extent_m across (a strip: its tilt about the strip is noise).
 [[nodiscard]] GroundPlaneResult FitGroundPlane(const PointCloud& cloud_camera, const GroundPlaneParams& params = {});
 
 // --- Removal ------------------------------------------------------------------------------
