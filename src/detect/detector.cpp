@@ -130,6 +130,7 @@ struct Detector::Impl {
   std::vector<std::uint8_t> pixel_class;    // kNoPixel, kGroundPixel, kCandidatePixel
   std::vector<std::int32_t> touched_pixels; // pixels set this frame (to clear them cheaply)
   Eigen::Vector3f up_camera = Eigen::Vector3f(0.0F, -1.0F, 0.0F);  // the ground's normal, else the camera's up
+  std::optional<DetectPrior> prior;         // the expected orientation, when searching near a last pose
   std::vector<std::uint8_t> is_candidate;   // per cloud point
   VoxelGrid voxel_grid;
   std::vector<std::uint32_t> cell_representatives;
@@ -662,8 +663,11 @@ struct Detector::Impl {
   // up (along the ground plane's normal, or the camera's up, -y, without one). Depth cannot
   // tell a mug's top from its bottom when seen from its side; the bonus decides for the
   // standing one.
+  // With a prior, poses turned from it by more than its max_turn_rad rank below all others.
   [[nodiscard]] float Rank(const Pose& camera_T_model, float score) const {
-    return score + params.upright_bonus * camera_T_model.linear().col(2).dot(up_camera);
+    constexpr float kOutsidePrior = 4.0F;  // more than any two scores differ
+    const bool outside = prior && RotationAngleBetweenRad(camera_T_model, prior->camera_T_model) > prior->max_turn_rad;
+    return score + params.upright_bonus * camera_T_model.linear().col(2).dot(up_camera) - (outside ? kOutsidePrior : 0.0F);
   }
   [[nodiscard]] float Rank(const Refined& r) const { return Rank(r.instance.camera_T_model, r.instance.score); }
 
@@ -672,8 +676,9 @@ struct Detector::Impl {
   // its handle in view), ICP keeps a wrong turn. And the pose turned over, half turns about
   // the model's x and y axes, each refined by ICP after its visible points are moved onto the
   // pose's: seen from its side, a mug's top fits the view of its bottom, and a polish does not
-  // bring a half turn back where the model's centre is off its body's axis (the handle). The
-  // best ranked of them, refined, replaces the pose when it ranks higher.
+  // bring a half turn back where the model's centre is off its body's axis (the handle). With a
+  // prior, also the prior's turn, placed so. The best ranked of them replaces the pose when it
+  // ranks higher.
   void TryTurns(Refined& r, const PointCloud& cloud) const {
     if (params.turn_step_deg >= 360.0F) return;
     const Pose pose = r.instance.camera_T_model;
@@ -708,6 +713,13 @@ struct Detector::Impl {
       Pose turned_over = Turned(pose, axis_model, std::numbers::pi_v<float>);
       turned_over.translation() += visible_centroid - VisibleCentroid(turned_over);
       tried.push_back(RefineCandidate(turned_over, raw_score, r.order, cloud));
+    }
+    // With a prior, its own turn here too: the instance within it may be none of the above.
+    if (prior && RotationAngleBetweenRad(pose, prior->camera_T_model) > prior->max_turn_rad) {
+      Pose as_prior = pose;
+      as_prior.linear() = prior->camera_T_model.linear();
+      as_prior.translation() += visible_centroid - VisibleCentroid(as_prior);
+      tried.push_back(RefineCandidate(as_prior, raw_score, r.order, cloud));
     }
     for (Refined& t : tried) {
       if (Rank(t) > Rank(r)) r = std::move(t);
@@ -1018,9 +1030,14 @@ DetectResult Detector::Detect(const RgbdFrame& frame, const std::optional<Plane>
 }
 
 DetectResult Detector::Detect(const PointCloud& cloud_camera, const CameraIntrinsics& intrinsics,
-                              const std::optional<Plane>& ground_camera) {
+                              const std::optional<Plane>& ground_camera, const std::optional<DetectPrior>& prior) {
   const auto start_time = Clock::now();
   impl_->PrepareImage(intrinsics);
+  impl_->prior = prior;
+  struct Forget {
+    Impl& impl;
+    ~Forget() { impl.prior.reset(); }
+  } forget{*impl_};
   return impl_->Run(cloud_camera, ground_camera, DetectResult{}, start_time);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -11,6 +12,8 @@
 
 namespace touchtrack {
 namespace {
+
+constexpr float kDegToRad = std::numbers::pi_v<float> / 180.0F;
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -90,14 +93,14 @@ void ObjectTracker::RecheckTurn(const RgbdFrame& frame, TrackResult& result) {
   for (int k = 1; k < n_turns; ++k) {
     Pose turned = result.camera_T_model;
     turned.linear() = turned.linear() *
-                      Eigen::AngleAxisf(static_cast<float>(k) * params_.recheck_step_deg * 3.14159265F / 180.0F,
+                      Eigen::AngleAxisf(static_cast<float>(k) * params_.recheck_step_deg * kDegToRad,
                                         Eigen::Vector3f::UnitZ())
                           .toRotationMatrix();
     const TrackResult candidate = FollowFrom(frame, turned);
     // A turn about the z axis keeps the axis: a candidate whose ICP tipped it has found
     // another object, or the same upside down.
     const float axis_cos = candidate.camera_T_model.linear().col(2).dot(result.camera_T_model.linear().col(2));
-    if (!candidate.valid || axis_cos < std::cos(params_.recheck_max_tip_deg * 3.14159265F / 180.0F)) continue;
+    if (!candidate.valid || axis_cos < std::cos(params_.recheck_max_tip_deg * kDegToRad)) continue;
     if (candidate.quality > best.quality) best = candidate;
   }
   if (best.quality >= result.quality + params_.recheck_min_gain) {
@@ -116,7 +119,7 @@ void ObjectTracker::RecheckTurn(const RgbdFrame& frame, TrackResult& result) {
 bool ObjectTracker::TurnVisible(std::size_t view) {
   if (turn_visible_.empty()) turn_visible_.assign(model_->n_views(), -1);
   if (turn_visible_[view] < 0) {
-    const float step_rad = params_.recheck_step_deg * 3.14159265F / 180.0F;
+    const float step_rad = params_.recheck_step_deg * kDegToRad;
     // (The distance field holds the distance from each cell's centre: a point on the surface
     // reads up to half a cell's diagonal.)
     const float off_surface_m = params_.turn_off_surface_ratio * model_->diameter_m + 0.87F * model_->surface_distance_cell_m;
@@ -153,7 +156,13 @@ std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const 
       if (cloud.HasNormals()) near.normals.push_back(cloud.normals[i]);
       if (cloud.HasPixelIndex()) near.pixel_index.push_back(cloud.pixel_index[i]);
     }
-    found = detector_.Detect(near, frame.intrinsics, ground_camera);
+    // Nor has it turned faster than a hand turns it: a mug hidden for a moment has not
+    // turned over, though depth may fit it so, seen from its side, half hidden.
+    DetectPrior prior;
+    prior.camera_T_model = last_camera_T_model_;
+    prior.max_turn_rad = params_.max_angular_speed_rad_s * static_cast<float>(std::max(0.0, frame.timestamp_s - last_timestamp_s_)) +
+                         params_.near_turn_margin_deg * kDegToRad;
+    found = detector_.Detect(near, frame.intrinsics, ground_camera, prior);
   } else {
     found = detector_.Detect(frame, ground_camera);
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -121,6 +122,46 @@ TEST(DetectorTest, AMugSeenFromItsSideIsFoundStandingNotUpsideDown) {
   }
   // (Without the turned-over candidates and the bonus: 6 of the 16 upside down.)
   EXPECT_EQ(n_upright, n_detections);
+}
+
+// Seen from its side, a mug standing and the same mug upside down fit the depth nearly
+// alike. With a prior (a tracker searching near the pose it lost a moment ago), the instance
+// within the prior's turn ranks first: the prior decides what depth cannot.
+TEST(DetectorTest, APriorDecidesBetweenPosesTheDepthCannotTellApart) {
+  const Models& models = SharedModels();
+  DetectParams no_plane;
+  no_plane.fit_ground_plane = false;
+  Detector detector(models.mug_model, no_plane);
+  const float max_turn_rad = 30.0F * std::numbers::pi_v<float> / 180.0F;
+  int n_followed = 0;
+  for (const float yaw_deg : {0.0F, 90.0F, 180.0F, 270.0F}) {
+    SCOPED_TRACE("yaw " + std::to_string(yaw_deg));
+    const Still still = MugOnTable(true, 1.0F, yaw_deg, 0.1F);
+    const PointCloud cloud = Unproject(still.frame).cloud_camera;
+    const Pose& standing = still.scene.camera_T_model;
+    Pose turned_over = standing;  // a half turn about the model's x axis through its centre
+    turned_over.linear() = standing.linear() * Eigen::AngleAxisf(std::numbers::pi_v<float>, Eigen::Vector3f::UnitX()).toRotationMatrix();
+    turned_over.translation() = standing * models.mug_model.center_model - turned_over.linear() * models.mug_model.center_model;
+    const auto up = [&](const DetectResult& result) {
+      return result.instances.front().camera_T_model.linear().col(2).dot(standing.linear().col(2));
+    };
+    // The standing prior: standing, as found without one, and within the prior's turn.
+    const DetectResult near_standing = detector.Detect(cloud, still.frame.intrinsics, std::nullopt, DetectPrior{standing, max_turn_rad});
+    ASSERT_TRUE(near_standing.valid) << near_standing.reason;
+    EXPECT_GT(up(near_standing), 0.95F);
+    EXPECT_LT(RotationAngleBetweenRad(near_standing.instances.front().camera_T_model, standing), max_turn_rad);
+    // The prior upside down: the instance found is upside down.
+    const DetectResult near_over = detector.Detect(cloud, still.frame.intrinsics, std::nullopt, DetectPrior{turned_over, max_turn_rad});
+    ASSERT_TRUE(near_over.valid) << near_over.reason;
+    n_followed += static_cast<int>(up(near_over) < -0.95F);
+  }
+  EXPECT_EQ(n_followed, 4);
+  // A prior that allows any turn is no prior: the standing mug ranks first (upright_bonus).
+  const Still still = MugOnTable(true, 1.0F, 0.0F, 0.1F);
+  const DetectResult any_turn = detector.Detect(Unproject(still.frame).cloud_camera, still.frame.intrinsics, std::nullopt,
+                                                DetectPrior{still.scene.camera_T_model, 4.0F});
+  ASSERT_TRUE(any_turn.valid) << any_turn.reason;
+  EXPECT_GT(any_turn.instances.front().camera_T_model.linear().col(2).dot(still.scene.camera_T_model.linear().col(2)), 0.95F);
 }
 
 TEST(DetectorTest, SameSeedSamePoseAndABufferReusingDetectorAgrees) {

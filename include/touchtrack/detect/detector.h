@@ -264,6 +264,12 @@ struct DetectResult {
 };
 
 // Finds `model` in frames, reusing its buffers from frame to frame (keep one per model).
+// An expected orientation of the object: see Detector::Detect.
+struct DetectPrior {
+  Pose camera_T_model = Pose::Identity();
+  float max_turn_rad = 0.0F;
+};
+
 class Detector {
  public:
   // `model` is referenced and must outlive the detector.
@@ -280,9 +286,12 @@ class Detector {
   [[nodiscard]] DetectResult Detect(const RgbdFrame& frame, const std::optional<Plane>& ground_camera = std::nullopt);
 
   // The same for a cloud in the camera frame; `intrinsics` give the image the points are
-  // projected into for verification (their pixel_index when they have one).
+  // projected into for verification (their pixel_index when they have one). `prior`: where
+  // the object is expected turned (a tracker searching near its last pose): instances turned
+  // from it by more than its max_turn_rad rank below every instance within it.
   [[nodiscard]] DetectResult Detect(const PointCloud& cloud_camera, const CameraIntrinsics& intrinsics,
-                                    const std::optional<Plane>& ground_camera = std::nullopt);
+                                    const std::optional<Plane>& ground_camera = std::nullopt,
+                                    const std::optional<DetectPrior>& prior = std::nullopt);
 
   [[nodiscard]] const DetectParams& params() const;
 

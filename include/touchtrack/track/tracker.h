@@ -50,6 +50,8 @@ struct TrackerParams {
   float velocity_smoothing = 0.6F;      // share of the previous velocity kept when a new one is measured
   int lost_frames_before_global = 5;    // frames of re-detection near the last pose before searching everywhere
   float near_radius_ratio = 1.5F;       // the crop for re-detection near the last pose: this × diameter around it
+  float near_turn_margin_deg = 30.0F;   //   and its instances turned from the last pose by at most max_angular_speed_rad_s
+                                        //   × the time since + this rank first
   int detect_interval_frames = 1;       // while detecting, run the detector every this many frames
   int recheck_interval_frames = 10;     // while tracking, try turns about the model's z axis this often (0: never)
   float recheck_step_deg = 30.0F;       //   in these steps (a mug's handle: the turn depth sees only with it)
@@ -77,6 +79,9 @@ struct TrackerParams {
       "frames of re-detection near the last pose before the detector searches the whole frame");
     v("near_radius_ratio", near_radius_ratio, ParamRange{0.1, 100.0},
       "radius of the crop for re-detection near the last pose, × the model's diameter");
+    v("near_turn_margin_deg", near_turn_margin_deg, ParamRange{0.0, 180.0},
+      "re-detection near the last pose prefers instances turned from it by at most max_angular_speed_rad_s × the time "
+      "since it + this (an object hidden for a moment has not turned over; 180: no preference)");
     v("recheck_interval_frames", recheck_interval_frames, ParamRange{0, 100000},
       "while tracking, every this many frames, test turns about the model's z axis (0: never)");
     v("recheck_step_deg", recheck_step_deg, ParamRange{1.0, 180.0}, "step of those turns");
