@@ -108,6 +108,30 @@ RgbdFrame IdealFrame(const std::vector<SceneObject>& objects) {
   return simulator.Simulate(objects, {}, 0, 0.0);
 }
 
+// The mug upright 1 m in front of the camera, its model y away from it.
+Pose MugFacingTheCamera() {
+  Pose camera_T_model = Pose::Identity();
+  camera_T_model.linear() << 1.0F, 0.0F, 0.0F, 0.0F, 0.0F, -1.0F, 0.0F, 1.0F, 0.0F;
+  camera_T_model.translation() = Eigen::Vector3f(0.0F, 0.05F, 1.0F);
+  return camera_T_model;
+}
+
+// The mug's measured surface (camera frame) at the pixel where the model point on_model appears.
+Eigen::Vector3f SurfaceAt(const RgbdFrame& mug_only, const Pose& camera_T_model, const Eigen::Vector3f& on_model) {
+  const Eigen::Vector2f px = mug_only.intrinsics.Project(camera_T_model * on_model);
+  const int u = static_cast<int>(std::lround(px.x()));
+  const int v = static_cast<int>(std::lround(px.y()));
+  return mug_only.intrinsics.Unproject(static_cast<float>(u), static_cast<float>(v), mug_only.DepthAtM(u, v));
+}
+
+// The hand, its index fingertip on target_camera, reaching in from the camera's upper left.
+SceneObject HandTouching(const Mesh& hand, const Eigen::Vector3f& target_camera) {
+  return SceneObject{&hand,
+                     HandPoseForFingertip(target_camera, Eigen::Vector3f(-0.4F, 0.3F, 0.9F), 0.0F, HandParams{},
+                                          Eigen::Vector3f::UnitX()),
+                     Rgb8{225, 170, 140}, 2};
+}
+
 // A hand held between the camera and the mug, 10 cm in front of it over its left half, is
 // a bigger occluder than the finger touching the mug's front on the right: the finger is
 // the region that reaches the mug, not the one that hides most of it.
@@ -116,24 +140,16 @@ TEST(TouchDetectorTest, DefaultTakesTheFingerThatReachesTheObjectNotAHandInFront
   const PreparedModel model = Prepare(mug);
   const Mesh hand = MakeHandMesh();
   const Mesh blocker = MakeBox(Eigen::Vector3f(0.08F, 0.02F, 0.10F), Rgb8{225, 170, 140});
-  Pose camera_T_model = Pose::Identity();  // the mug upright, its model y away from the camera
-  camera_T_model.linear() << 1.0F, 0.0F, 0.0F, 0.0F, 0.0F, -1.0F, 0.0F, 1.0F, 0.0F;
-  camera_T_model.translation() = Eigen::Vector3f(0.0F, 0.05F, 1.0F);
+  const Pose camera_T_model = MugFacingTheCamera();
   // The target: the mug's front surface 2 cm right of its axis, 5 cm above its bottom.
-  const CameraIntrinsics kinect = CameraIntrinsics::KinectV1();
-  const Eigen::Vector2f target_px = kinect.Project(camera_T_model * Eigen::Vector3f(0.02F, -0.03F, 0.05F));
   const RgbdFrame mug_only = IdealFrame({SceneObject{&mug, camera_T_model, Rgb8{25, 40, 110}, 1}});
-  const int u = static_cast<int>(std::lround(target_px.x()));
-  const int v = static_cast<int>(std::lround(target_px.y()));
-  const Eigen::Vector3f target_camera = kinect.Unproject(static_cast<float>(u), static_cast<float>(v), mug_only.DepthAtM(u, v));
+  const Eigen::Vector3f target_camera = SurfaceAt(mug_only, camera_T_model, Eigen::Vector3f(0.02F, -0.03F, 0.05F));
   ASSERT_GT(target_camera.z(), 0.9F);
-  const Pose camera_T_hand =
-      HandPoseForFingertip(target_camera, Eigen::Vector3f(-0.4F, 0.3F, 0.9F), 0.0F, HandParams{}, Eigen::Vector3f::UnitX());
   Pose camera_T_blocker = Pose::Identity();  // the box's z up, as the mug's
   camera_T_blocker.linear() = camera_T_model.linear();
   camera_T_blocker.translation() = Eigen::Vector3f(-0.045F, 0.05F, 0.86F);
   const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
-  const SceneObject hand_object{&hand, camera_T_hand, Rgb8{225, 170, 140}, 2};
+  const SceneObject hand_object = HandTouching(hand, target_camera);
   const SceneObject blocker_object{&blocker, camera_T_blocker, Rgb8{225, 170, 140}, 3};
 
   TouchInput input;
@@ -166,9 +182,7 @@ TEST(TouchDetectorTest, DefaultTakesNoFingerFromTheObjectsOwnEdgeOutsideAnOffPos
   const Mesh mug = MakeMug();
   const PreparedModel model = Prepare(mug);
   const Mesh hand = MakeHandMesh();
-  Pose camera_T_model = Pose::Identity();  // the mug upright, its model y away from the camera
-  camera_T_model.linear() << 1.0F, 0.0F, 0.0F, 0.0F, 0.0F, -1.0F, 0.0F, 1.0F, 0.0F;
-  camera_T_model.translation() = Eigen::Vector3f(0.0F, 0.05F, 1.0F);
+  const Pose camera_T_model = MugFacingTheCamera();
   Pose tracked = camera_T_model;
   tracked.translation().x() += 0.006F;
   const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
@@ -193,14 +207,8 @@ TEST(TouchDetectorTest, DefaultTakesNoFingerFromTheObjectsOwnEdgeOutsideAnOffPos
   EXPECT_TRUE(plain(no_rule)->Update(input).touching);
 
   // A finger on the mug's front, 2 cm right of its axis, 5 cm above its bottom.
-  const CameraIntrinsics kinect = CameraIntrinsics::KinectV1();
-  const Eigen::Vector2f target_px = kinect.Project(camera_T_model * Eigen::Vector3f(0.02F, -0.03F, 0.05F));
-  const int u = static_cast<int>(std::lround(target_px.x()));
-  const int v = static_cast<int>(std::lround(target_px.y()));
-  const Eigen::Vector3f target_camera = kinect.Unproject(static_cast<float>(u), static_cast<float>(v), mug_only.DepthAtM(u, v));
-  const Pose camera_T_hand =
-      HandPoseForFingertip(target_camera, Eigen::Vector3f(-0.4F, 0.3F, 0.9F), 0.0F, HandParams{}, Eigen::Vector3f::UnitX());
-  const RgbdFrame touched = IdealFrame({mug_object, SceneObject{&hand, camera_T_hand, Rgb8{225, 170, 140}, 2}});
+  const Eigen::Vector3f target_camera = SurfaceAt(mug_only, camera_T_model, Eigen::Vector3f(0.02F, -0.03F, 0.05F));
+  const RgbdFrame touched = IdealFrame({mug_object, HandTouching(hand, target_camera)});
   input.frame = &touched;
   const TouchResult result = plain(TouchParams{})->Update(input);
   ASSERT_TRUE(result.finger_found);
@@ -215,22 +223,14 @@ TEST(TouchDetectorTest, DefaultStartsATouchWhereItsContactSettledNotAtAnOutlier)
   const Mesh mug = MakeMug();
   const PreparedModel model = Prepare(mug);
   const Mesh hand = MakeHandMesh();
-  Pose camera_T_model = Pose::Identity();  // the mug upright, its model y away from the camera
-  camera_T_model.linear() << 1.0F, 0.0F, 0.0F, 0.0F, 0.0F, -1.0F, 0.0F, 1.0F, 0.0F;
-  camera_T_model.translation() = Eigen::Vector3f(0.0F, 0.05F, 1.0F);
+  const Pose camera_T_model = MugFacingTheCamera();
   const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
   const RgbdFrame mug_only = IdealFrame({mug_object});
-  const CameraIntrinsics kinect = CameraIntrinsics::KinectV1();
   // The finger on the mug's front 2 cm right of its axis (A) or 2 cm left and 3 cm higher (B).
   const auto touching_at = [&](const Eigen::Vector3f& on_model, Eigen::Vector3f& target_model) {
-    const Eigen::Vector2f px = kinect.Project(camera_T_model * on_model);
-    const int u = static_cast<int>(std::lround(px.x()));
-    const int v = static_cast<int>(std::lround(px.y()));
-    const Eigen::Vector3f target_camera = kinect.Unproject(static_cast<float>(u), static_cast<float>(v), mug_only.DepthAtM(u, v));
+    const Eigen::Vector3f target_camera = SurfaceAt(mug_only, camera_T_model, on_model);
     target_model = camera_T_model.inverse(Eigen::Isometry) * target_camera;
-    const Pose camera_T_hand =
-        HandPoseForFingertip(target_camera, Eigen::Vector3f(-0.4F, 0.3F, 0.9F), 0.0F, HandParams{}, Eigen::Vector3f::UnitX());
-    return IdealFrame({mug_object, SceneObject{&hand, camera_T_hand, Rgb8{225, 170, 140}, 2}});
+    return IdealFrame({mug_object, HandTouching(hand, target_camera)});
   };
   Eigen::Vector3f a_model;
   Eigen::Vector3f b_model;
