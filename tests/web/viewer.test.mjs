@@ -130,10 +130,10 @@ async function main() {
   await waitFor(page, () => /t \(mm\)/.test(document.getElementById('pose').textContent), null, 'a pose after Track', 90000);
   const pose1 = await page.textContent('#pose');
   const frame1 = Number(await page.textContent('#frame'));
-  await sleep(2000);
+  // A frame on which the detector runs holds up the stream (seconds under the sanitizers).
+  await waitFor(page, (f) => Number(document.getElementById('frame').textContent) > f + 10, frame1,
+                `the frames advance from ${frame1}`, 60000);
   const pose2 = await page.textContent('#pose');
-  const frame2 = Number(await page.textContent('#frame'));
-  check(frame2 > frame1, `the frames advance (${frame1} → ${frame2})`);
   check(pose1 !== pose2 && /t \(mm\)/.test(pose2), 'the pose read-out changes with the frames');
   check(await page.evaluate(() => window.touchtrackViewer.modelVisible), 'the model is drawn at its pose');
   // Updates a second, counted over the seconds the tracker spent tracking (a detection holds
