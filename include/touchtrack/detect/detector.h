@@ -263,13 +263,13 @@ struct DetectResult {
   std::size_t n_verified = 0;          // fully verified
 };
 
-// Finds `model` in frames, reusing its buffers from frame to frame (keep one per model).
 // An expected orientation of the object: see Detector::Detect.
 struct DetectPrior {
   Pose camera_T_model = Pose::Identity();
   float max_turn_rad = 0.0F;
 };
 
+// Finds `model` in frames, reusing its buffers from frame to frame (keep one per model).
 class Detector {
  public:
   // `model` is referenced and must outlive the detector.

@@ -67,11 +67,11 @@ struct TouchParams {
   float tip_length_m = 0.012F;          // the tip: finger points this far from the extreme along the finger
   float finger_radius_m = 0.0085F;      // the fingertip sphere's radius (typical adult index finger)
   bool estimate_radius = true;          // measure the finger's radius over the sequence (median of free fits)
-  int sphere_iterations = 5;            // Gauss-Newton steps of the fingertip sphere fit (then as many trimmed)
+  int sphere_iterations = 5;            // Gauss-Newton steps of the fingertip fit (the capsule's: then as many trimmed)
   bool fit_cylinder = false;            // fit the fingertip as a capsule end (else a sphere on the tip points; the
                                         // capsule measured worse on the simulated study: kept for real data)
   float fingertip_reach_m = 0.03F;      // the finger's points this near the tip fit its cylinder and end
-  float sphere_inlier_m = 0.0025F;      // the trimmed steps use the tip points this close to the sphere
+  float sphere_inlier_m = 0.0025F;      // the capsule fit's trimmed steps use the points this close to it
   float enter_gap_m = 0.004F;           // raw contact: the fitted sphere's gap to the surface at most this
   float leave_gap_m = 0.007F;           // a touch ends once the gap exceeds this (hysteresis)
   int min_down_frames = 3;              // consecutive contact frames before touching (a hover's noise rarely lasts 3)
@@ -106,13 +106,13 @@ struct TouchParams {
     v("estimate_radius", estimate_radius, ParamRange{},
       "measure the finger's radius over the sequence (from 10 frames on; Reset forgets it), else finger_radius_m");
     v("sphere_iterations", sphere_iterations, ParamRange{0, 100},
-      "Gauss-Newton steps of the fingertip sphere fit, then as many on the points near the sphere");
+      "Gauss-Newton steps of the fingertip fit (with fit_cylinder, then as many on the points near the capsule)");
     v("fit_cylinder", fit_cylinder, ParamRange{},
       "fit the finger's cylinder and its end (else the end sphere on the tip points alone)");
     v("fingertip_reach_m", fingertip_reach_m, ParamRange{0.005, 0.2},
       "finger points this near the tip fit the fingertip's cylinder and end: longer is steadier if the finger is straight");
     v("sphere_inlier_m", sphere_inlier_m, ParamRange{0.0005, 0.05},
-      "the trimmed steps keep tip points this close to the sphere: smaller ignores more noise, keeps fewer");
+      "with fit_cylinder, the trimmed steps keep the points this close to the capsule: smaller ignores more noise, keeps fewer");
     v("enter_gap_m", enter_gap_m, ParamRange{-0.05, 0.1},
       "a frame is a contact when the fingertip's gap to the surface is at most this: larger reports hovers");
     v("leave_gap_m", leave_gap_m, ParamRange{-0.05, 0.1},
