@@ -55,27 +55,63 @@ Plane OrientedPlane(Eigen::Vector3f n, const Eigen::Vector3f& point) {
   return {n, d};
 }
 
-// Least-squares plane (centroid and smallest principal axis) of the points within
-// inlier_distance_m of `plane`; false when fewer than 3.
-bool RefitOnInliers(const std::vector<Eigen::Vector3f>& points, float inlier_distance_m, Plane& plane) {
+// Count, centroid and covariance of the points within inlier_distance_m of `plane`.
+struct InlierMoments {
+  std::size_t n = 0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+InlierMoments MomentsOfInliers(const std::vector<Eigen::Vector3f>& points, const Plane& plane, float inlier_distance_m) {
+  InlierMoments m;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
-  std::size_t n = 0;
   for (const Eigen::Vector3f& p : points) {
     if (std::abs(plane.SignedDistanceM(p)) > inlier_distance_m) continue;
     const Eigen::Vector3d q = p.cast<double>();
     sum += q;
     sum_outer.noalias() += q * q.transpose();
-    ++n;
+    ++m.n;
   }
-  if (n < 3) return false;
-  const Eigen::Vector3d mean = sum / static_cast<double>(n);
-  const Eigen::Matrix3d covariance = sum_outer / static_cast<double>(n) - mean * mean.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  if (m.n == 0) return m;
+  m.mean = sum / static_cast<double>(m.n);
+  m.covariance = sum_outer / static_cast<double>(m.n) - m.mean * m.mean.transpose();
+  return m;
+}
+
+// Least-squares plane (centroid and smallest principal axis) of the points within
+// inlier_distance_m of `plane`; false when fewer than 3.
+bool RefitOnInliers(const std::vector<Eigen::Vector3f>& points, float inlier_distance_m, Plane& plane) {
+  const InlierMoments m = MomentsOfInliers(points, plane, inlier_distance_m);
+  if (m.n < 3) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m.covariance);
   const Eigen::Vector3f normal = solver.eigenvectors().col(0).cast<float>().normalized();
   if (!normal.allFinite()) return false;
-  plane = OrientedPlane(normal, mean.cast<float>());
+  plane = OrientedPlane(normal, m.mean.cast<float>());
   return true;
+}
+
+// How far the points within inlier_distance_m of the plane span across it: the 5th–95th
+// percentile range along the narrower principal direction of the plane (0 with < 3 of them).
+float InlierExtentM(const std::vector<Eigen::Vector3f>& points, const Plane& plane, float inlier_distance_m) {
+  const InlierMoments m = MomentsOfInliers(points, plane, inlier_distance_m);
+  if (m.n < 3) return 0.0F;
+  // The eigenvectors, ascending: the first is about the normal, the second the narrower
+  // direction within the plane.
+  const Eigen::Vector3f across =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m.covariance).eigenvectors().col(1).cast<float>();
+  const Eigen::Vector3f mean = m.mean.cast<float>();
+  std::vector<float> offsets;
+  offsets.reserve(m.n);
+  for (const Eigen::Vector3f& p : points) {
+    if (std::abs(plane.SignedDistanceM(p)) <= inlier_distance_m) offsets.push_back((p - mean).dot(across));
+  }
+  const auto at = [&](std::size_t percent) {
+    const auto k = static_cast<std::ptrdiff_t>(percent * (offsets.size() - 1) / 100);
+    std::nth_element(offsets.begin(), offsets.begin() + k, offsets.end());
+    return offsets[static_cast<std::size_t>(k)];
+  };
+  const float low = at(5);
+  return at(95) - low;
 }
 
 }  // namespace
@@ -142,38 +178,6 @@ Plane PlaneFromPixels(const RgbdFrame& frame, const std::array<Eigen::Vector2i, 
   }
   return OrientedPlane(normal.normalized(), p_camera[0]);
 }
-
-namespace {
-
-// How far the points within inlier_distance_m of the plane span across it: the 5th–95th
-// percentile range along the narrower principal direction of the plane (0 with < 3 of them).
-float InlierExtentM(const std::vector<Eigen::Vector3f>& points, const Plane& plane, float inlier_distance_m) {
-  std::vector<Eigen::Vector3f> inliers;
-  for (const Eigen::Vector3f& p : points) {
-    if (std::abs(plane.SignedDistanceM(p)) <= inlier_distance_m) inliers.push_back(p);
-  }
-  if (inliers.size() < 3) return 0.0F;
-  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
-  for (const Eigen::Vector3f& p : inliers) mean += p;
-  mean /= static_cast<float>(inliers.size());
-  Eigen::Matrix3f scatter = Eigen::Matrix3f::Zero();
-  for (const Eigen::Vector3f& p : inliers) scatter += (p - mean) * (p - mean).transpose();
-  // The scatter's eigenvectors, ascending: the first is about the normal, the second the
-  // narrower direction within the plane.
-  const Eigen::Vector3f across = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f>(scatter).eigenvectors().col(1);
-  std::vector<float> offsets;
-  offsets.reserve(inliers.size());
-  for (const Eigen::Vector3f& p : inliers) offsets.push_back((p - mean).dot(across));
-  const auto at = [&](std::size_t percent) {
-    const auto k = static_cast<std::ptrdiff_t>(percent * (offsets.size() - 1) / 100);
-    std::nth_element(offsets.begin(), offsets.begin() + k, offsets.end());
-    return offsets[static_cast<std::size_t>(k)];
-  };
-  const float low = at(5);
-  return at(95) - low;
-}
-
-}  // namespace
 
 GroundPlaneResult FitGroundPlane(const PointCloud& cloud_camera, const GroundPlaneParams& params) {
   GroundPlaneResult result;
