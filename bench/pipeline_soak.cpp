@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "touchtrack/core/allocator.h"
 #include "touchtrack/detect/object_model.h"
 #include "touchtrack/pipeline/pipeline.h"
 #include "touchtrack/sim/frame_simulator.h"
@@ -174,4 +175,7 @@ int Run(const Options& o) {
 }  // namespace
 }  // namespace touchtrack
 
-int main(int argc, char** argv) { return touchtrack::Run(touchtrack::ParseOptions(argc, argv)); }
+int main(int argc, char** argv) {
+  touchtrack::KeepResidentSizeSteady();  // as the touchtrack binary does
+  return touchtrack::Run(touchtrack::ParseOptions(argc, argv));
+}

@@ -6,10 +6,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "touchtrack/core/allocator.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/commands.h"
 
 int main(int argc, char** argv) {
+  touchtrack::KeepResidentSizeSteady();
   CLI::App app{"touchtrack: track everyday objects with a depth camera, and the touches on them"};
   app.set_version_flag("--version", "touchtrack 0.1.0");
   app.require_subcommand(1);
