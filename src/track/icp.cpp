@@ -154,12 +154,16 @@ Normals6 LineariseNearest(const IcpTemplate& model, const KdTree& measured, cons
 }
 
 // The Gauss-Newton step of `normals`, damped a little so that an unobservable direction
-// (rotation about a symmetry axis) does not drift; nullopt when it is not finite.
-std::optional<Vector6f> Step(const Normals6& normals) {
+// (rotation about a symmetry axis) does not drift, and scaled down when it turns by more
+// than max_step_rotation_rad: along a nearly unobservable turn the damped solve can still
+// turn by more than 100 degrees in one step; nullopt when it is not finite.
+std::optional<Vector6f> Step(const Normals6& normals, const IcpParams& params) {
   Eigen::Matrix<double, 6, 6> h = normals.h;
   h.diagonal().array() += 1e-6 * h.trace() / 6.0;
-  const Eigen::Matrix<double, 6, 1> delta = -h.ldlt().solve(normals.g);
+  Eigen::Matrix<double, 6, 1> delta = -h.ldlt().solve(normals.g);
   if (!delta.allFinite()) return std::nullopt;
+  const double rotation_rad = delta.tail<3>().norm();
+  if (rotation_rad > params.max_step_rotation_rad) delta *= params.max_step_rotation_rad / rotation_rad;
   return delta.cast<float>();
 }
 
@@ -207,7 +211,7 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
     for (int iteration = 0; iteration < params.nearest_iterations && measured.size() > 0; ++iteration) {
       const Normals6 normals = LineariseNearest(model, measured, result.camera_T_model, params);
       if (normals.n_pairs < params.min_correspondences) break;
-      const std::optional<Vector6f> delta = Step(normals);
+      const std::optional<Vector6f> delta = Step(normals, params);
       if (!delta) break;
       result.camera_T_model = ExpSE3(*delta) * result.camera_T_model;
       if (delta->head<3>().norm() < params.stop_translation_m && delta->tail<3>().norm() < params.stop_rotation_rad) break;
@@ -221,7 +225,7 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
       result.converged = false;
       return result;
     }
-    const std::optional<Vector6f> delta = Step(normals);
+    const std::optional<Vector6f> delta = Step(normals, params);
     if (!delta) return result;
     result.camera_T_model = ExpSE3(*delta) * result.camera_T_model;
     if (delta->head<3>().norm() < params.stop_translation_m && delta->tail<3>().norm() < params.stop_rotation_rad) {

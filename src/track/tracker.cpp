@@ -55,7 +55,16 @@ Pose ObjectTracker::Predicted(double timestamp_s) const {
   return predicted;
 }
 
-TrackResult ObjectTracker::Follow(const RgbdFrame& frame) { return FollowFrom(frame, Predicted(frame.timestamp_s)); }
+// One tracking step from the predicted pose. A pose farther from the last than the object
+// can have moved is no track: ICP slid along a surface it fits (it once slid 180 mm in one
+// frame, at quality 0.51, onto a hand).
+TrackResult ObjectTracker::Follow(const RgbdFrame& frame) {
+  TrackResult result = FollowFrom(frame, Predicted(frame.timestamp_s));
+  const auto dt_s = static_cast<float>(std::max(0.0, frame.timestamp_s - last_timestamp_s_));
+  const float moved_m = (result.camera_T_model * model_->center_model - last_camera_T_model_ * model_->center_model).norm();
+  if (moved_m > params_.max_speed_m_per_s * dt_s + params_.slide_margin_m) result.valid = false;
+  return result;
+}
 
 TrackResult ObjectTracker::FollowFrom(const RgbdFrame& frame, const Pose& predicted) {
   // The template: what the view nearest the camera's direction sees of the model.

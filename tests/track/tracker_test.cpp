@@ -4,7 +4,10 @@
 #include "touchtrack/track/tracker.h"
 
 #include <cmath>
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -34,13 +37,16 @@ float CentreErrorM(const PreparedModel& model, const Pose& estimate, const Pose&
   return (estimate * model.center_model - truth * model.center_model).norm();
 }
 
-TEST(TrackerTest, FollowsTheMugAlongTheThesisTrackWithinMillimetres) {
+// The mug followed along a quarter lap of the thesis' track (about 160 frames), its
+// sensor noise drawn with `sensor_seed`.
+void FollowTheMugAlongTheThesisTrack(std::uint64_t sensor_seed) {
+  SCOPED_TRACE("sensor seed " + std::to_string(sensor_seed));
   TrackStudyParams study;
   study.n_orientations = 1;
   study.n_directions = 1;
-  study.laps = 0.25F;  // about 160 frames
+  study.laps = 0.25F;
   const TrackStudyScenario scenario({ScenarioModel{1, "mug", MakeMug()}}, study);
-  testing::ScenarioFrames frames(scenario, 7);
+  testing::ScenarioFrames frames(scenario, sensor_seed);
   Pipeline pipeline({{&MugModel(), "mug"}}, PipelineParams{});
   int n_valid = 0;
   int n_tracking = 0;
@@ -69,6 +75,12 @@ TEST(TrackerTest, FollowsTheMugAlongTheThesisTrackWithinMillimetres) {
   EXPECT_LT(sum_error_m / n_valid, 0.004);
   EXPECT_LT(max_error_m, 0.015F);
   EXPECT_LT(max_axis_deg, 5.0F);
+}
+
+// Three noise draws: with the hidden handle, an uncapped Gauss-Newton step once turned the
+// mug by 120-150 degrees about its axis in one frame (seeds 2 and 5), carrying it 41-75 mm.
+TEST(TrackerTest, FollowsTheMugAlongTheThesisTrackWithinMillimetres) {
+  for (const std::uint64_t sensor_seed : {7U, 2U, 5U}) FollowTheMugAlongTheThesisTrack(sensor_seed);
 }
 
 // The thesis' tracker on the same run: it follows the mug too, with the centimetre errors
@@ -163,6 +175,37 @@ TEST(TrackerTest, TheTurnIsAmbiguousOnlyWhileTheHandleIsHidden) {
       if (i > 0 && handle_from_camera_deg > 150.0F) continue;
       EXPECT_EQ(track.ambiguous, handle_from_camera_deg > 150.0F)
           << "yaw " << yaw_deg << "°: the handle " << handle_from_camera_deg << "° from the camera's direction";
+    }
+  }
+}
+
+// A pose farther from the last than the object can have moved (max_speed_m_per_s × the
+// time since, + slide_margin_m) is no track: the mug moved 15 mm is followed when 1/30 s
+// has passed, and lost when 1 ms has.
+TEST(TrackerTest, APoseFartherThanTheObjectCanHaveMovedIsLost) {
+  const Mesh mug = MakeMug();
+  const StaticScene scene = MakeStaticScene(mug, StaticSceneParams{});
+  Pose moved = scene.camera_T_model;
+  moved.translation() += scene.camera_T_model.linear() * Eigen::Vector3f(0.015F, 0.0F, 0.0F);
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  TrackerParams params;
+  params.slide_margin_m = 0.005F;
+  params.detect_interval_frames = 1000;  // no detection finds it again
+  for (const double dt_s : {1.0 / 30.0, 0.001}) {
+    SCOPED_TRACE("dt " + std::to_string(dt_s) + " s");
+    ObjectTracker tracker(MugModel(), params, IcpParams{}, DetectParams{});
+    tracker.Start(scene.camera_T_model, 0.0);
+    const TrackResult before =
+        tracker.Update(simulator.Simulate({SceneObject{&mug, scene.camera_T_model, Rgb8{}, 1}}, {scene.table}, 0, 0.0),
+                       std::nullopt);
+    ASSERT_TRUE(before.valid);
+    const TrackResult after =
+        tracker.Update(simulator.Simulate({SceneObject{&mug, moved, Rgb8{}, 1}}, {scene.table}, 1, dt_s), std::nullopt);
+    const bool allowed = 0.015 <= params.max_speed_m_per_s * dt_s + params.slide_margin_m;
+    EXPECT_EQ(after.valid, allowed);
+    EXPECT_EQ(tracker.state(), allowed ? TrackState::kTracking : TrackState::kLost);
+    if (allowed) {
+      EXPECT_LT(CentreErrorM(MugModel(), after.camera_T_model, moved), 0.003F);
     }
   }
 }

@@ -45,6 +45,7 @@ struct TrackerParams {
   float max_rms_m = 0.006F;             // point-to-plane RMS above this: lost
   bool predict = true;                  // constant-velocity prediction of the next pose
   float max_speed_m_per_s = 3.0F;       // faster predicted motion is not trusted (prediction dropped)
+  float slide_margin_m = 0.03F;         // a tracked centre farther from the last than that speed allows + this: lost
   float max_angular_speed_rad_s = 3.0F; // the predicted turn rate is capped here; a faster turn is a correction
   float jump_margin_rad = 0.05F;        //   (a jump, not motion) when faster by more than this
   float velocity_smoothing = 0.6F;      // share of the previous velocity kept when a new one is measured
@@ -68,6 +69,9 @@ struct TrackerParams {
     v("predict", predict, ParamRange{}, "predict the next pose at constant velocity");
     v("max_speed_m_per_s", max_speed_m_per_s, ParamRange{0.0, 100.0},
       "a predicted speed above this is not trusted (the last pose is used)");
+    v("slide_margin_m", slide_margin_m, ParamRange{0.0, 10.0},
+      "a tracked pose whose centre lies farther from the last than max_speed_m_per_s × the time since + this is "
+      "lost: ICP slid along a surface it fits (a hand, the table), the object did not move so fast");
     v("max_angular_speed_rad_s", max_angular_speed_rad_s, ParamRange{0.0, 100.0},
       "the predicted turn rate is capped at this (a hand turns an object at a few rad/s); a faster turn from frame "
       "to frame is ICP correcting the pose, not motion");
