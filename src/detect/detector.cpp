@@ -666,8 +666,11 @@ struct Detector::Impl {
   // With a prior, poses turned from it by more than its max_turn_rad rank below all others.
   [[nodiscard]] float Rank(const Pose& camera_T_model, float score) const {
     constexpr float kOutsidePrior = 4.0F;  // more than any two scores differ
-    const bool outside = prior && RotationAngleBetweenRad(camera_T_model, prior->camera_T_model) > prior->max_turn_rad;
-    return score + params.upright_bonus * camera_T_model.linear().col(2).dot(up_camera) - (outside ? kOutsidePrior : 0.0F);
+    return score + params.upright_bonus * camera_T_model.linear().col(2).dot(up_camera) -
+           (OutsidePrior(camera_T_model) ? kOutsidePrior : 0.0F);
+  }
+  [[nodiscard]] bool OutsidePrior(const Pose& camera_T_model) const {
+    return prior && RotationAngleBetweenRad(camera_T_model, prior->camera_T_model) > prior->max_turn_rad;
   }
   [[nodiscard]] float Rank(const Refined& r) const { return Rank(r.instance.camera_T_model, r.instance.score); }
 
@@ -678,9 +681,21 @@ struct Detector::Impl {
   // pose's: seen from its side, a mug's top fits the view of its bottom, and a polish does not
   // bring a half turn back where the model's centre is off its body's axis (the handle). With a
   // prior, also the prior's turn, placed so. The best ranked of them replaces the pose when it
-  // ranks higher.
+  // ranks higher, and scores at least acceptance_score (or the pose's own score, if lower): a
+  // turn must not trade an accepted instance for one that is not (outside a prior, any).
+  // A replaced pose gets another round, up to kMaxRounds: in a low side view the search's
+  // standing pose can be refined a few millimetres off, the mug turned over then fits better
+  // (0.39 -> 0.64), and only that one's turn back finds the standing mug well (0.61).
   void TryTurns(Refined& r, const PointCloud& cloud) const {
     if (params.turn_step_deg >= 360.0F) return;
+    constexpr int kMaxRounds = 4;  // each replacement ranks higher, so rounds end early
+    for (int round = 0; round < kMaxRounds; ++round) {
+      if (!TryTurnsOnce(r, cloud)) break;
+    }
+  }
+
+  // One round of TryTurns; whether a tried pose replaced r.
+  bool TryTurnsOnce(Refined& r, const PointCloud& cloud) const {
     const Pose pose = r.instance.camera_T_model;
     const float rank = Rank(r);
     const auto n_steps = static_cast<int>(std::floor(360.0F / params.turn_step_deg + 1e-3F));
@@ -715,15 +730,23 @@ struct Detector::Impl {
       tried.push_back(RefineCandidate(turned_over, raw_score, r.order, cloud));
     }
     // With a prior, its own turn here too: the instance within it may be none of the above.
-    if (prior && RotationAngleBetweenRad(pose, prior->camera_T_model) > prior->max_turn_rad) {
+    const bool outside_prior = OutsidePrior(pose);
+    if (outside_prior) {
       Pose as_prior = pose;
       as_prior.linear() = prior->camera_T_model.linear();
       as_prior.translation() += visible_centroid - VisibleCentroid(as_prior);
       tried.push_back(RefineCandidate(as_prior, raw_score, r.order, cloud));
     }
+    const float min_score =
+        outside_prior ? -std::numeric_limits<float>::infinity() : std::min(r.instance.score, params.acceptance_score);
+    bool replaced = false;
     for (Refined& t : tried) {
-      if (Rank(t) > Rank(r)) r = std::move(t);
+      if (Rank(t) > Rank(r) && t.instance.score >= min_score) {
+        r = std::move(t);
+        replaced = true;
+      }
     }
+    return replaced;
   }
 
   // Two poses of the model so alike that refining both is wasted.
