@@ -153,17 +153,26 @@ Normals6 LineariseNearest(const IcpTemplate& model, const KdTree& measured, cons
   return out;
 }
 
-// The Gauss-Newton step of `normals`, damped a little so that an unobservable direction
-// (rotation about a symmetry axis) does not drift, and scaled down when it turns by more
-// than max_step_rotation_rad: along a nearly unobservable turn the damped solve can still
-// turn by more than 100 degrees in one step; nullopt when it is not finite.
-std::optional<Vector6f> Step(const Normals6& normals, const IcpParams& params) {
+// The Gauss-Newton step of `normals` (a twist in the camera frame), damped a little so that
+// an unobservable direction (rotation about a symmetry axis) does not drift; nullopt when it
+// is not finite. Along a nearly unobservable turn the damped solve can still turn by more
+// than 100 degrees in one step: the turn about the object's centre (centre_camera) is then
+// cut to max_step_rotation_rad, and the centre still moves as the step moves it. (Scaling
+// the whole twist instead stalled the translation whenever the turn was large, and a twist
+// turns about the camera's origin: a large one is a screw that carries the object away.)
+std::optional<Vector6f> Step(const Normals6& normals, const IcpParams& params, const Eigen::Vector3f& centre_camera) {
   Eigen::Matrix<double, 6, 6> h = normals.h;
   h.diagonal().array() += 1e-6 * h.trace() / 6.0;
   Eigen::Matrix<double, 6, 1> delta = -h.ldlt().solve(normals.g);
   if (!delta.allFinite()) return std::nullopt;
   const double rotation_rad = delta.tail<3>().norm();
-  if (rotation_rad > params.max_step_rotation_rad) delta *= params.max_step_rotation_rad / rotation_rad;
+  if (rotation_rad > params.max_step_rotation_rad) {
+    // p -> p + w x p + t moves the centre c by t + w x c; keep that, with w shortened.
+    const Eigen::Vector3d c = centre_camera.cast<double>();
+    const Eigen::Vector3d centre_step = delta.head<3>() + delta.tail<3>().cross(c);
+    delta.tail<3>() *= params.max_step_rotation_rad / rotation_rad;
+    delta.head<3>() = centre_step - delta.tail<3>().cross(c);
+  }
   return delta.cast<float>();
 }
 
@@ -199,11 +208,11 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
   }
   IcpResult result;
   result.camera_T_model = camera_T_model_initial;
+  Eigen::Vector3f centre_model = Eigen::Vector3f::Zero();
+  for (const Eigen::Vector3f& p : *model.points_model) centre_model += p;
+  centre_model /= static_cast<float>(std::max<std::size_t>(1, model.points_model->size()));
   if (params.nearest_iterations > 0) {
     // The template's bounding sphere at the current pose bounds where its pairs can be.
-    Eigen::Vector3f centre_model = Eigen::Vector3f::Zero();
-    for (const Eigen::Vector3f& p : *model.points_model) centre_model += p;
-    centre_model /= static_cast<float>(std::max<std::size_t>(1, model.points_model->size()));
     float radius_m = 0.0F;
     for (const Eigen::Vector3f& p : *model.points_model) radius_m = std::max(radius_m, (p - centre_model).norm());
     const KdTree measured(MeasuredPointsNear(scene, result.camera_T_model * centre_model,
@@ -211,7 +220,7 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
     for (int iteration = 0; iteration < params.nearest_iterations && measured.size() > 0; ++iteration) {
       const Normals6 normals = LineariseNearest(model, measured, result.camera_T_model, params);
       if (normals.n_pairs < params.min_correspondences) break;
-      const std::optional<Vector6f> delta = Step(normals, params);
+      const std::optional<Vector6f> delta = Step(normals, params, result.camera_T_model * centre_model);
       if (!delta) break;
       result.camera_T_model = ExpSE3(*delta) * result.camera_T_model;
       if (delta->head<3>().norm() < params.stop_translation_m && delta->tail<3>().norm() < params.stop_rotation_rad) break;
@@ -225,7 +234,7 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
       result.converged = false;
       return result;
     }
-    const std::optional<Vector6f> delta = Step(normals, params);
+    const std::optional<Vector6f> delta = Step(normals, params, result.camera_T_model * centre_model);
     if (!delta) return result;
     result.camera_T_model = ExpSE3(*delta) * result.camera_T_model;
     if (delta->head<3>().norm() < params.stop_translation_m && delta->tail<3>().norm() < params.stop_rotation_rad) {

@@ -95,7 +95,10 @@ TrackResult ObjectTracker::FollowFrom(const RgbdFrame& frame, const Pose& predic
 
 // Depth cannot see a turn about an axis of symmetry (a mug's, with its handle hidden): ICP
 // keeps whatever turn it had. Now and then, and after a detection, the pose is tried turned
-// about the model's z axis in steps; the best replaces it when clearly better.
+// about the model's z axis in steps; the best replaces it when clearly better: by
+// recheck_min_gain_detected right after a detection, by recheck_min_gain while tracking (a
+// turn followed for frames has been confirmed by them, and with the hand beside the mug a
+// turn a centimetre off can have a quality a few hundredths higher).
 void ObjectTracker::RecheckTurn(const RgbdFrame& frame, TrackResult& result) {
   const int n_turns = static_cast<int>(std::lround(360.0F / params_.recheck_step_deg));
   TrackResult best = result;  // of all turns, the current one (k = 0) included
@@ -112,7 +115,8 @@ void ObjectTracker::RecheckTurn(const RgbdFrame& frame, TrackResult& result) {
     if (!candidate.valid || axis_cos < std::cos(params_.recheck_max_tip_deg * kDegToRad)) continue;
     if (candidate.quality > best.quality) best = candidate;
   }
-  if (best.quality >= result.quality + params_.recheck_min_gain) {
+  const float min_gain = result.detected ? params_.recheck_min_gain_detected : params_.recheck_min_gain;
+  if (best.quality >= result.quality + min_gain) {
     const bool detected = result.detected;
     const float score = result.detect_score;
     result = best;
@@ -172,6 +176,15 @@ std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const 
     prior.max_turn_rad = params_.max_angular_speed_rad_s * static_cast<float>(std::max(0.0, frame.timestamp_s - last_timestamp_s_)) +
                          params_.near_turn_margin_deg * kDegToRad;
     found = detector_.Detect(near, frame.intrinsics, ground_camera, prior);
+    // The prior ranks the instances within it first. When there is none, an instance whose
+    // z axis has tipped by more than the prior's turn (the mug found upside down, half
+    // hidden under the hand) is not it; a search everywhere follows after
+    // lost_frames_before_global frames. (Its turn about the z axis may differ: the last
+    // pose's turn is the least certain part of it.)
+    if (found.valid) {
+      const float tip_cos = found.instances.front().camera_T_model.linear().col(2).dot(prior.camera_T_model.linear().col(2));
+      if (tip_cos < std::cos(prior.max_turn_rad)) return std::nullopt;
+    }
   } else {
     found = detector_.Detect(frame, ground_camera);
   }

@@ -35,7 +35,7 @@ struct IcpParams {
   int min_correspondences = 30;        // fewer: the result is not converged (no update)
   float stop_translation_m = 1e-5F;    // an update smaller than this and …
   float stop_rotation_rad = 1e-5F;     // … this ends the iterations
-  float max_step_rotation_rad = 0.1F;  // a Gauss-Newton step turning more is scaled down to this turn
+  float max_step_rotation_rad = 0.3F;  // a Gauss-Newton step turns the object about its centre by at most this
   int search_radius_px = 0;            // 0: the projected pixel only; r: the nearest depth within ±r px
 
   template <class Visitor>
@@ -57,8 +57,9 @@ struct IcpParams {
     v("stop_translation_m", stop_translation_m, ParamRange{0.0, 0.01}, "convergence: translation update");
     v("stop_rotation_rad", stop_rotation_rad, ParamRange{0.0, 0.1}, "convergence: rotation update");
     v("max_step_rotation_rad", max_step_rotation_rad, ParamRange{0.001, 3.2},
-      "a step turning more is scaled down to this: along a nearly unobservable turn (a mug's axis) one step can "
-      "turn by 100 degrees and more, and such a screw carries the model away");
+      "a Gauss-Newton step turns the object about its centre by at most this (its centre moves as the step moves "
+      "it): along a nearly unobservable turn (a mug's axis, the handle hidden) one step turned by 100 degrees and "
+      "more, a screw about the camera that carried the model centimetres away");
     v("search_radius_px", search_radius_px, ParamRange{0, 5}, "look for the nearest depth within ± this many pixels");
   }
 };

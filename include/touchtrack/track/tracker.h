@@ -56,7 +56,8 @@ struct TrackerParams {
   int detect_interval_frames = 1;       // while detecting, run the detector every this many frames
   int recheck_interval_frames = 10;     // while tracking, try turns about the model's z axis this often (0: never)
   float recheck_step_deg = 30.0F;       //   in these steps (a mug's handle: the turn depth sees only with it)
-  float recheck_min_gain = 0.03F;       //   and take the best turn when its quality is higher by this
+  float recheck_min_gain = 0.06F;       //   and take the best turn when its quality is higher by this
+  float recheck_min_gain_detected = 0.03F;  //   or by this right after a detection
   float recheck_max_tip_deg = 10.0F;    //   among turns whose ICP kept the z axis within this
   float turn_visible_share = 0.03F;     // the turn about z is visible from a view when this share of what it sees,
   float turn_off_surface_ratio = 0.02F; //   turned by a recheck step, lies this × diameter off the surface
@@ -90,7 +91,11 @@ struct TrackerParams {
       "while tracking, every this many frames, test turns about the model's z axis (0: never)");
     v("recheck_step_deg", recheck_step_deg, ParamRange{1.0, 180.0}, "step of those turns");
     v("recheck_min_gain", recheck_min_gain, ParamRange{0.0, 1.0},
-      "a turn replaces the pose when its quality is higher by this");
+      "while tracking, a turn replaces the pose when its quality is higher by this (with a hand beside the object, "
+      "a turn a centimetre off can score a few hundredths higher)");
+    v("recheck_min_gain_detected", recheck_min_gain_detected, ParamRange{0.0, 1.0},
+      "right after a detection, when its turn about the z axis is least certain, a turn replaces it when its "
+      "quality is higher by this");
     v("recheck_max_tip_deg", recheck_max_tip_deg, ParamRange{0.0, 180.0},
       "a tested turn counts only when its ICP kept the model's z axis within this of where it was");
     v("turn_visible_share", turn_visible_share, ParamRange{0.0, 1.0},
