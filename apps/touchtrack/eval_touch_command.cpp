@@ -24,6 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Issue 6's touch-down target: reported within this many frames of contact.
+constexpr int kOnTimeFrames = 2;
+
 struct Options {
   std::vector<std::string> events;
   std::vector<std::string> truth;
@@ -71,6 +74,7 @@ nlohmann::json ConditionJson(const TouchConditionResult& r, bool with_table) {
                                       {"per_100_held", Optional(r.SpuriousPer100Held())}}},
                         {"latency_frames", StatsJson(r.Latency())},
                         {"latency_missed", r.n_latency_missed},
+                        {"on_time_share", Optional(r.OnTimeShare(kOnTimeFrames))},
                         {"contact_error_mm", StatsJson(r.ContactError())}};
   if (with_table) {
     nlohmann::json columns = nlohmann::json::array();
@@ -146,6 +150,7 @@ void PrintSummary(const TouchEvaluation& evaluation) {
   row("  mean / max", [&number](const TouchConditionResult& r) {
     return number(r.Latency().mean, "%.2f") + " / " + number(r.Latency().max, "%.0f");
   });
+  row("  within 2 frames (% of held)", [](const TouchConditionResult& r) { return Percent(r.OnTimeShare(kOnTimeFrames)); });
   row("  held touches never detected", [](const TouchConditionResult& r) { return std::to_string(r.n_latency_missed); });
   row("contact error (mm) median / mean", [&number](const TouchConditionResult& r) {
     return r.ContactError().n == 0 ? std::string("-")

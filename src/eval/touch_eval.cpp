@@ -453,6 +453,11 @@ std::optional<double> TouchConditionResult::SpuriousPer100Held() const {
   return 100.0 * *share;
 }
 SummaryStats TouchConditionResult::Latency() const { return Summarise(latencies_frames); }
+std::optional<double> TouchConditionResult::OnTimeShare(int frames) const {
+  const auto on_time = static_cast<std::size_t>(std::count_if(latencies_frames.begin(), latencies_frames.end(),
+                                                              [frames](double f) { return f <= frames; }));
+  return Share(on_time, n_held_touches);
+}
 SummaryStats TouchConditionResult::ContactError() const { return Summarise(contact_errors_mm); }
 
 double TouchConditionResult::AccuracySdOverScenes() const {

@@ -260,6 +260,11 @@ TEST(EvaluateTouches, EveryFigureOfAHandMadeScene) {
   EXPECT_DOUBLE_EQ(latency.mean, 4.0 / 3.0);
   EXPECT_DOUBLE_EQ(latency.max, 2.0);
   EXPECT_EQ(r.n_latency_missed, 1U);
+  // On time: within 2 frames trials 0, 1 and 2 of the 4 held (trial 3, never detected, is
+  // late); within 1 frame trials 0 and 2; within 0 none.
+  EXPECT_DOUBLE_EQ(r.OnTimeShare(2).value(), 0.75);
+  EXPECT_DOUBLE_EQ(r.OnTimeShare(1).value(), 0.5);
+  EXPECT_DOUBLE_EQ(r.OnTimeShare(0).value(), 0.0);
   // Contact: 4 frames 5 mm off, 2 exact, 4 frames 10 mm off: median 5, mean 60 / 10.
   const SummaryStats contact = r.ContactError();
   EXPECT_EQ(contact.n, 10U);

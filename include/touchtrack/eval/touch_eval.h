@@ -103,6 +103,9 @@ struct TouchConditionResult {
   [[nodiscard]] std::optional<double> HoverFalseTouchShare() const;   // of hover frames
   [[nodiscard]] std::optional<double> SpuriousPer100Held() const;
   [[nodiscard]] SummaryStats Latency() const;
+  // Of the held touches, those detected touching within `frames` frames of contact (the
+  // touch-down target; a touch never detected counts as late).
+  [[nodiscard]] std::optional<double> OnTimeShare(int frames) const;
   [[nodiscard]] SummaryStats ContactError() const;
 };
 
