@@ -206,8 +206,9 @@ def main() -> int:
         "## The other figures (all conditions together)",
         "",
         "| | hover false touches (% of hover frames) | spurious up/down per 100 held touches | touch-down latency, "
-        "frames (median / max) | held touches never detected | contact error, mm (median) | touch stage, ms a frame (median) |",
-        "|---|---|---|---|---|---|---|",
+        "frames (median / max) | touch-downs within 2 frames (% of held) | held touches never detected | "
+        "contact error, mm (median) | touch stage, ms a frame (median) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for key in (("default", "truth"), ("thesis", "truth"), ("default", "default"), ("thesis", "default")):
         o = reports[key]["overall"]
@@ -215,10 +216,11 @@ def main() -> int:
         median_ms = statistics.median(times_ms[key]) if times_ms[key] else float("nan")
         lines.append(
             f"| {LABEL[key]} | {percent(o['hover']['share'])} | {o['spurious']['per_100_held']:.1f} | "
-            f"{o['latency_frames']['median']:.0f} / {o['latency_frames']['max']:.0f} | {o['latency_missed']} | "
+            f"{o['latency_frames']['median']:.0f} / {o['latency_frames']['max']:.0f} | {percent(o['on_time_share'])} | "
+            f"{o['latency_missed']} | "
             + ("–" if error["n"] == 0 else f"{error['median']:.1f}") + f" | {median_ms:.2f} |")
     lines += [
-        "| target (ours) | ≤ 2 % | ≤ 1 | within 2 frames | | ≤ 8 | ≤ 1 |",
+        "| target (ours) | ≤ 2 % | ≤ 1 | within 2 frames | 100 % | | ≤ 8 | ≤ 1 |",
         "",
         "The contact error is the median distance between the true and the detected contact point, over the "
         "frames where both have one. The touch stage time is the "

@@ -338,25 +338,28 @@ Eigen::Vector3f DefaultTouchDetector::FitFingertip(const Eigen::Vector3f& tip_me
     step -= step.dot(axis) * axis;
     line -= step;
   }
-  // Along the line: the visible end, and the sphere there whose points fit best.
+  // Along the line: where the capsule ends. Every point is scored against the capsule whose
+  // end sphere sits at t (the cylinder before t, the sphere beyond), so a sphere placed past
+  // the end leaves the cap's points inside the cylinder, and one placed short leaves the
+  // cylinder's points outside the sphere.
   float t_end = -std::numeric_limits<float>::infinity();
   for (const FingerPoint& point : finger_) {
     if ((point.p_camera - tip_mean).squaredNorm() > reach_sq) continue;
     t_end = std::max(t_end, (point.p_camera - line).dot(axis));
   }
+  const float inlier_sq = params_.sphere_inlier_m * params_.sphere_inlier_m;
   float best_t = t_end - radius;
   float best_cost = std::numeric_limits<float>::infinity();
   for (float t = t_end - 1.5F * radius; t <= t_end + 0.25F * radius; t += 0.0005F) {
     const Eigen::Vector3f c = line + t * axis;
     float cost = 0.0F;
     for (const FingerPoint& point : finger_) {
-      const float along = (point.p_camera - line).dot(axis);
-      if (along < t || (point.p_camera - tip_mean).squaredNorm() > reach_sq) continue;  // the cap: beyond the centre
-      const float r = std::min(std::abs((point.p_camera - c).norm() - radius), params_.sphere_inlier_m);
-      cost += r * r;
+      if ((point.p_camera - tip_mean).squaredNorm() > reach_sq) continue;
+      const Eigen::Vector3f offset = point.p_camera - line;
+      const float along = offset.dot(axis);
+      const float distance = along > t ? (point.p_camera - c).norm() : (offset - along * axis).norm();
+      cost += std::min((distance - radius) * (distance - radius), inlier_sq);
     }
-    // Points beyond the centre on a shorter finger count as misfits too (a sphere past the end is free).
-    cost += 0.25F * params_.sphere_inlier_m * params_.sphere_inlier_m * std::max(0.0F, t - (t_end - radius)) / 0.0005F;
     if (cost < best_cost) {
       best_cost = cost;
       best_t = t;

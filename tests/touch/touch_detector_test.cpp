@@ -3,9 +3,13 @@
 // default detector; a two-colour mug; the thesis' baseline finding touches; bad input.
 #include "touchtrack/touch/touch.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -65,7 +69,7 @@ TEST(TouchDetectorTest, DefaultMeetsTheTouchTargetsOnAShortStudy) {
   {
     SCOPED_TRACE("touch_down within two frames of contact");
     ASSERT_FALSE(stats.latency_frames.empty());
-    EXPECT_GE(stats.ShareLatencyWithin(2), 0.85);  // measured 88.5 % (23 of 26); the target is all
+    EXPECT_GE(stats.ShareLatencyWithin(2), 0.95);  // measured 96.2 % (25 of 26; the sphere fit alone 23)
     EXPECT_LE(std::abs(testing::TouchStudyStats::Median(stats.latency_frames)), 2.0);
   }
   {
@@ -214,6 +218,58 @@ TEST(TouchDetectorTest, DefaultTakesNoFingerFromTheObjectsOwnEdgeOutsideAnOffPos
   ASSERT_TRUE(result.finger_found);
   EXPECT_TRUE(result.touching) << "gap " << result.gap_m;
   EXPECT_LT((result.fingertip_camera_m - target_camera).norm(), 0.02F) << result.fingertip_camera_m.transpose();
+}
+
+// A finger pointing away from the camera (31° from the view ray) shows the camera its back:
+// the tip points are a stretch of cylinder and a part of the end cap. A sphere fitted to them
+// alone sits nearer the camera than the real end sphere and reads a touch as a gap of 3-6 mm
+// (stop 18's late touch-downs); the default capsule fit (the finger's cylinder, then where it
+// ends) reads it as a contact. The full sensor model, 12 sensor seeds, the finger's radius
+// known (8 mm). Measured: capsule median gap 3.2 mm, 11 of 12 contacts; sphere alone 4.8 mm,
+// 4 of 12 (the sensor itself reads the fingertip about 1 mm nearer than it is).
+TEST(TouchDetectorTest, DefaultReadsAFingerPointingAwayFromTheCameraAsTouching) {
+  const Mesh mug = MakeMug();
+  const PreparedModel model = Prepare(mug);
+  const Mesh hand = MakeHandMesh();
+  const Pose camera_T_model = MugFacingTheCamera();
+  const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
+  const Eigen::Vector3f target_camera = SurfaceAt(IdealFrame({mug_object}), camera_T_model, Eigen::Vector3f(0.02F, -0.03F, 0.05F));
+  const std::vector<SceneObject> objects = {mug_object, HandTouching(hand, target_camera)};
+  // The median gap over the seeds, and how many of them read a contact.
+  const auto measure = [&](TouchParams params, int& n_contact) {
+    params.estimate_radius = false;
+    params.finger_radius_m = HandParams{}.finger_radius_m;
+    std::vector<float> gaps_m;
+    n_contact = 0;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      KinectSensorParams sensor;
+      sensor.seed = seed;
+      FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, sensor);
+      const RgbdFrame frame = simulator.Simulate(objects, {}, 0, 0.0);
+      TouchInput input;
+      input.model = &model;
+      input.mesh = &mug;
+      input.camera_T_model = camera_T_model;
+      input.frame = &frame;
+      const TouchResult result = MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{})->Update(input);
+      EXPECT_TRUE(result.finger_found) << "seed " << seed;
+      gaps_m.push_back(result.gap_m);
+      n_contact += result.contact ? 1 : 0;
+    }
+    std::nth_element(gaps_m.begin(), gaps_m.begin() + 6, gaps_m.end());
+    return gaps_m[6];
+  };
+  int n_default = 0;
+  const float default_gap_m = measure(TouchParams{}, n_default);
+  EXPECT_GE(n_default, 10);
+  EXPECT_LT(default_gap_m, 0.0035F);
+  TouchParams sphere;
+  sphere.fit_cylinder = false;
+  int n_sphere = 0;
+  const float sphere_gap_m = measure(sphere, n_sphere);
+  std::printf("median gap: default (capsule) %.1f mm, %d of 12 contacts; sphere alone %.1f mm, %d of 12\n",
+              1000.0F * default_gap_m, n_default, 1000.0F * sphere_gap_m, n_sphere);
+  EXPECT_LT(n_sphere, n_default) << "the case the capsule is for";
 }
 
 // One frame's contact far from the others (the finger seen elsewhere, or the pose off, for a

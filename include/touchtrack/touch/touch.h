@@ -6,8 +6,9 @@
 //   crop at the tracked pose is the main cue. Measured points in front of that surface (or
 //   beside its silhouette, above the ground plane) are occluders; the finger is the
 //   connected occluder region that reaches the object; the fingertip its extreme towards
-//   the object (nearest the surface, then farthest along the finger); the fingertip's end
-//   sphere is fitted to it (its radius measured over the sequence: the median of free fits,
+//   the object (nearest the surface, then farthest along the finger); the finger near it is
+//   fitted as a capsule (its cylinder's axis and line, then where along it the end sphere
+//   fits the points best; its radius measured over the sequence: the median of free fits,
 //   finger_radius_m until there are 10); the gap is that sphere's distance to the rendered
 //   surface, and the contact point the nearest surface point, model frame, mapped to a zone.
 //   Colour is a second cue only: pixels within the surface's depth band whose hue is none
@@ -68,8 +69,8 @@ struct TouchParams {
   float finger_radius_m = 0.0085F;      // the fingertip sphere's radius (typical adult index finger)
   bool estimate_radius = true;          // measure the finger's radius over the sequence (median of free fits)
   int sphere_iterations = 5;            // Gauss-Newton steps of the fingertip fit (the capsule's: then as many trimmed)
-  bool fit_cylinder = false;            // fit the fingertip as a capsule end (else a sphere on the tip points; the
-                                        // capsule measured worse on the simulated study: kept for real data)
+  bool fit_cylinder = true;             // fit the fingertip as a capsule's end (else a sphere on the tip points
+                                        // alone, which sits nearer the camera for a finger pointing away from it)
   float fingertip_reach_m = 0.03F;      // the finger's points this near the tip fit its cylinder and end
   float sphere_inlier_m = 0.0025F;      // the capsule fit's trimmed steps use the points this close to it
   float enter_gap_m = 0.004F;           // raw contact: the fitted sphere's gap to the surface at most this
