@@ -144,6 +144,9 @@ nlohmann::json FrameResultJson(const FrameResult& result, const std::vector<Zone
       entry["quality"] = t.quality;
       entry["rms_mm"] = 1000.0F * t.rms_m;
       entry["n_occluded"] = t.n_occluded;
+      entry["ambiguous"] = t.ambiguous;
+      entry["turned"] = t.turned;
+      entry["jumped"] = t.jumped;
     }
     entry["time_ms"] = 1000.0 * t.time_s;
     const auto index = static_cast<std::size_t>(object.id - 1);

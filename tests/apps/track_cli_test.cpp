@@ -47,6 +47,7 @@ TEST_F(TrackCliTest, WritesJsonLinesATumTrajectoryAndBopResults) {
   EXPECT_NE(run.err.find("tracked 4 frames"), std::string::npos) << run.err;
   const std::vector<nlohmann::json> records = JsonLines(dir_ / "t.jsonl");
   ASSERT_EQ(records.size(), 4U);
+  int detected_frame = -1;
   for (std::size_t i = 0; i < records.size(); ++i) {
     const nlohmann::json& r = records[i];
     EXPECT_EQ(r.at("frame"), static_cast<int>(i));
@@ -55,12 +56,20 @@ TEST_F(TrackCliTest, WritesJsonLinesATumTrajectoryAndBopResults) {
     const nlohmann::json& o = r["objects"][0];
     EXPECT_EQ(o.at("id"), 1);
     EXPECT_EQ(o.at("model"), "mug");
+    const bool after_detection = detected_frame >= 0 && static_cast<int>(i) == detected_frame + 1;
+    if (o.at("detected").get<bool>()) detected_frame = static_cast<int>(i);
     if (i == 0) continue;  // found in the first frame or the next
     EXPECT_EQ(o.at("state"), "tracking") << r.dump();
     ASSERT_TRUE(o.at("valid").get<bool>());
     EXPECT_LT(o["translation_mm"][2].get<double>(), -900.0);  // in front of the camera: negative Z in the thesis' space
     EXPECT_GT(o.at("quality").get<double>(), 0.45);
+    for (const char* flag : {"ambiguous", "turned", "jumped"}) EXPECT_TRUE(o.at(flag).is_boolean()) << flag;
+    // The frame after the detection's takes a corrected pose, not a followed one.
+    if (after_detection) {
+      EXPECT_TRUE(o.at("jumped").get<bool>()) << r.dump();
+    }
   }
+  EXPECT_GE(detected_frame, 0);
   const std::vector<TumPose> trajectory = ReadTumTrajectory(dir_ / "t.txt");
   EXPECT_GE(trajectory.size(), 3U);
   std::stringstream csv(testing::ReadFile(dir_ / "t.csv"));
