@@ -106,25 +106,22 @@ void Pipeline::Interpret(const RgbdFrame& frame, std::size_t i, ObjectTrack& obj
   object.gestures = interpreters_[i].Update(input);
 }
 
-// The touch on object i at its tracked pose; while it is not tracked, no touch (a touch
-// under way ends).
+// The touch on object i at its tracked pose. While it is not tracked nothing is looked for,
+// and a touch under way survives as many frames as one whose finger is not seen
+// (touch.max_missing_frames): the tracker loses the mug under the hand for a frame now and
+// then, and a held touch must not end and start again for it.
 void Pipeline::DetectTouch(const RgbdFrame& frame, std::size_t i, ObjectTrack& object) {
   ObjectTouch& touch = *touches_[i];
-  TouchResult result;
-  if (object.track.valid) {
-    TouchInput input;
-    input.frame = &frame;
-    input.model = objects_[i].model;
-    input.mesh = objects_[i].mesh;
-    input.camera_T_model = object.track.camera_T_model;
-    input.zones = objects_[i].zones;
-    input.object_color = objects_[i].color;
-    input.ground_camera = last_ground_camera_;
-    result = touch.detector->Update(input);
-  } else {
-    touch.detector->Reset();
-    result.problem = "the object is not tracked";
-  }
+  TouchInput input;
+  input.frame = &frame;
+  input.model = objects_[i].model;
+  input.mesh = objects_[i].mesh;
+  input.tracked = object.track.valid;
+  input.camera_T_model = object.track.camera_T_model;
+  input.zones = objects_[i].zones;
+  input.object_color = objects_[i].color;
+  input.ground_camera = last_ground_camera_;
+  TouchResult result = touch.detector->Update(input);
   object.touch_events = touch.events.Update(result, frame.timestamp_s);
   object.touch = std::move(result);
 }

@@ -554,6 +554,8 @@ TouchResult DefaultTouchDetector::Update(const TouchInput& input) {
   } else if (input.frame->depth.width != input.frame->intrinsics.width_px ||
              input.frame->depth.height != input.frame->intrinsics.height_px) {
     result.problem = "touch: the depth image's size differs from its intrinsics'";
+  } else if (!input.tracked) {
+    result.problem = "the object is not tracked";
   }
   if (!result.problem.empty()) {
     ApplyHysteresis(input, result);

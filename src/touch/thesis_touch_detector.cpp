@@ -69,7 +69,9 @@ TouchResult ThesisTouchDetector::Update(const TouchInput& input) {
     result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   };
-  if (input.frame == nullptr || input.frame->depth.empty()) {
+  if (!input.tracked) {
+    result.problem = "the object is not tracked";  // (no hysteresis: a touch ends at once)
+  } else if (input.frame == nullptr || input.frame->depth.empty()) {
     result.problem = "touch.thesis: the frame has no depth image";
   } else if (input.model == nullptr) {
     result.problem = "touch.thesis: no prepared model";

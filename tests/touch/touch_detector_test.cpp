@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "touchtrack/core/error.h"
 #include "touchtrack/sim/hand_model.h"
 #include "touchtrack/sim/primitives.h"
+#include "touchtrack/sim/touch_study.h"
 #include "touchtrack/touch/default_touch_detector.h"
 
 namespace touchtrack {
@@ -270,6 +272,59 @@ TEST(TouchDetectorTest, DefaultReadsAFingerPointingAwayFromTheCameraAsTouching) 
   std::printf("median gap: default (capsule) %.1f mm, %d of 12 contacts; sphere alone %.1f mm, %d of 12\n",
               1000.0F * default_gap_m, n_default, 1000.0F * sphere_gap_m, n_sphere);
   EXPECT_LT(n_sphere, n_default) << "the case the capsule is for";
+}
+
+// The tracker loses the mug under the hand for a frame now and then (in the 5 s holds of the
+// touch study, 3 of 78 touches ended and started again for it): a held touch survives
+// max_missing_frames frames without a pose, as it survives them without a finger, and then
+// ends. The thesis' detector, which has no hysteresis, ends it at once.
+TEST(TouchDetectorTest, AHeldTouchSurvivesAMomentsLossOfThePose) {
+  const Mesh mug = MakeMug();
+  const PreparedModel model = Prepare(mug);
+  const Mesh hand = MakeHandMesh();
+  const Pose camera_T_model = MugFacingTheCamera();
+  const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
+  const Eigen::Vector3f target_camera = SurfaceAt(IdealFrame({mug_object}), camera_T_model, Eigen::Vector3f(0.02F, -0.03F, 0.05F));
+  const RgbdFrame touched = IdealFrame({mug_object, HandTouching(hand, target_camera)});
+  const ZoneSet zones = MugStudyZones(1, MugParams{}, -0.5F * std::numbers::pi_v<float>);  // its front facing the camera
+  TouchInput input;
+  input.frame = &touched;
+  input.model = &model;
+  input.mesh = &mug;
+  input.camera_T_model = camera_T_model;
+  input.zones = &zones;
+  const TouchParams params;
+  for (const TouchKind kind : {TouchKind::kDefault, TouchKind::kThesis}) {
+    SCOPED_TRACE(TouchKindName(kind));
+    const auto detector = MakeTouchDetector(kind, params, ThesisTouchParams{});
+    input.object_color = Rgb8{25, 40, 110};
+    input.tracked = true;
+    TouchResult result;
+    for (int i = 0; i < params.min_down_frames; ++i) result = detector->Update(input);
+    ASSERT_TRUE(result.touching);
+    const int zone_id = result.zone_id;
+    input.tracked = false;
+    for (int lost = 1; lost <= params.max_missing_frames + 1; ++lost) {
+      result = detector->Update(input);
+      EXPECT_FALSE(result.valid);
+      EXPECT_EQ(result.problem, "the object is not tracked");
+      EXPECT_FALSE(result.finger_found);
+      const bool held = kind == TouchKind::kDefault && lost <= params.max_missing_frames;
+      EXPECT_EQ(result.touching, held) << lost << " frames lost";
+      if (held) {
+        EXPECT_EQ(result.zone_id, zone_id) << "the touch keeps its zone";
+      }
+    }
+    // Found again after a one-frame loss: the touch goes on.
+    input.tracked = true;
+    detector->Reset();
+    for (int i = 0; i < params.min_down_frames; ++i) result = detector->Update(input);
+    input.tracked = false;
+    result = detector->Update(input);
+    input.tracked = true;
+    result = detector->Update(input);
+    EXPECT_TRUE(result.touching);
+  }
 }
 
 // One frame's contact far from the others (the finger seen elsewhere, or the pose off, for a

@@ -75,7 +75,8 @@ struct ObjectTrack {
   int id = 0;           // 1, 2, … in the order the objects were given
   std::string name;
   TrackResult track;
-  std::optional<TouchResult> touch;       // objects with zones: this frame's touch (not touching while not tracked)
+  std::optional<TouchResult> touch;       // objects with zones: this frame's touch (while not tracked, a held
+                                          //   touch survives touch.max_missing_frames frames)
   std::vector<TouchEvent> touch_events;   // touch_down, touch_hold, touch_up of this frame
   std::vector<GestureEvent> gestures;     // this frame's gestures (the touch events among them)
 };

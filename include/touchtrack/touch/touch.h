@@ -78,7 +78,7 @@ struct TouchParams {
   int min_down_frames = 3;              // consecutive contact frames before touching (a hover's noise rarely lasts 3)
   float max_down_spread_m = 0.01F;      // ... and their contact points this close to their median (the contact settled)
   int min_up_frames = 2;                // consecutive non-contact frames before a touch ends
-  int max_missing_frames = 3;           // frames a held touch survives without a finger seen
+  int max_missing_frames = 3;           // frames a held touch survives without a finger seen or a pose
   bool use_color = true;                // colour as the second cue (needs the frame's colour and mesh colours)
   float color_hue_tolerance = 0.08F;    // hue distance (0-1 circle) beyond which a pixel is not the model's colour
   float color_min_saturation = 0.15F;   // less saturated pixels or model colours carry no usable hue
@@ -123,7 +123,7 @@ struct TouchParams {
       "a touch starts once the contact points of those frames are this close to their median (one frame's outlier or a "
       "finger still sliding over the rim waits; after 3 × min_down_frames it starts anyway), and its zone is that median's");
     v("min_up_frames", min_up_frames, ParamRange{1, 1000}, "consecutive non-contact frames before a touch ends");
-    v("max_missing_frames", max_missing_frames, ParamRange{0, 1000}, "frames a touch survives with no finger seen");
+    v("max_missing_frames", max_missing_frames, ParamRange{0, 1000}, "frames a touch survives with no finger seen, or with the object not tracked (a moment's loss under the hand)");
     v("use_color", use_color, ParamRange{}, "colour as the second cue (hue against the model's rendered vertex colours)");
     v("color_hue_tolerance", color_hue_tolerance, ParamRange{0.0, 0.5}, "hue distance beyond which a pixel is not the model's colour");
     v("color_min_saturation", color_min_saturation, ParamRange{0.0, 1.0}, "pixels or model colours less saturated carry no hue");
@@ -175,6 +175,8 @@ struct TouchInput {
   const PreparedModel* model = nullptr;
   const Mesh* mesh = nullptr;                       // rendered when it has faces; else the model's samples are splatted
   Pose camera_T_model = Pose::Identity();           // the tracked pose this frame
+  bool tracked = true;                              // false: no pose this frame (the object lost); nothing is
+                                                    //   looked for, a held touch survives as without a finger
   const ZoneSet* zones = nullptr;                   // null or empty: zone_id stays kNoZone
   std::optional<Rgb8> object_color;                 // the thesis' solid colour (mean vertex colour)
   std::optional<Plane> ground_camera;               // the supporting plane, when known
