@@ -222,6 +222,33 @@ TEST(TouchDetectorTest, DefaultTakesNoFingerFromTheObjectsOwnEdgeOutsideAnOffPos
   EXPECT_LT((result.fingertip_camera_m - target_camera).norm(), 0.02F) << result.fingertip_camera_m.transpose();
 }
 
+// The mug facing the camera with the index fingertip on its front, 2 cm right of its axis and
+// 5 cm above its bottom (the hand reaching in from the camera's upper left, the finger 31°
+// from the view ray, pointing away from the camera). Holds pointers to itself: not copied.
+struct FingerOnTheMug {
+  Mesh mug = MakeMug();
+  PreparedModel model = Prepare(mug);
+  Mesh hand = MakeHandMesh();
+  Pose camera_T_model = MugFacingTheCamera();
+  SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
+  Eigen::Vector3f target_camera =
+      SurfaceAt(IdealFrame({mug_object}), camera_T_model, Eigen::Vector3f(0.02F, -0.03F, 0.05F));
+
+  FingerOnTheMug() = default;
+  FingerOnTheMug(const FingerOnTheMug&) = delete;
+  FingerOnTheMug& operator=(const FingerOnTheMug&) = delete;
+  [[nodiscard]] std::vector<SceneObject> Objects() const { return {mug_object, HandTouching(hand, target_camera)}; }
+  // The detector's input on `frame` at the true pose.
+  [[nodiscard]] TouchInput Input(const RgbdFrame& frame) const {
+    TouchInput input;
+    input.frame = &frame;
+    input.model = &model;
+    input.mesh = &mug;
+    input.camera_T_model = camera_T_model;
+    return input;
+  }
+};
+
 // A finger pointing away from the camera (31° from the view ray) shows the camera its back:
 // the tip points are a stretch of cylinder and a part of the end cap. A sphere fitted to them
 // alone sits nearer the camera than the real end sphere and reads a touch as a gap of 3-6 mm
@@ -230,13 +257,8 @@ TEST(TouchDetectorTest, DefaultTakesNoFingerFromTheObjectsOwnEdgeOutsideAnOffPos
 // known (8 mm). Measured: capsule median gap 3.2 mm, 11 of 12 contacts; sphere alone 4.8 mm,
 // 4 of 12 (the sensor itself reads the fingertip about 1 mm nearer than it is).
 TEST(TouchDetectorTest, DefaultReadsAFingerPointingAwayFromTheCameraAsTouching) {
-  const Mesh mug = MakeMug();
-  const PreparedModel model = Prepare(mug);
-  const Mesh hand = MakeHandMesh();
-  const Pose camera_T_model = MugFacingTheCamera();
-  const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
-  const Eigen::Vector3f target_camera = SurfaceAt(IdealFrame({mug_object}), camera_T_model, Eigen::Vector3f(0.02F, -0.03F, 0.05F));
-  const std::vector<SceneObject> objects = {mug_object, HandTouching(hand, target_camera)};
+  const FingerOnTheMug scene;
+  const std::vector<SceneObject> objects = scene.Objects();
   // The median gap over the seeds, and how many of them read a contact.
   const auto measure = [&](TouchParams params, int& n_contact) {
     params.estimate_radius = false;
@@ -248,12 +270,8 @@ TEST(TouchDetectorTest, DefaultReadsAFingerPointingAwayFromTheCameraAsTouching) 
       sensor.seed = seed;
       FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, sensor);
       const RgbdFrame frame = simulator.Simulate(objects, {}, 0, 0.0);
-      TouchInput input;
-      input.model = &model;
-      input.mesh = &mug;
-      input.camera_T_model = camera_T_model;
-      input.frame = &frame;
-      const TouchResult result = MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{})->Update(input);
+      const TouchResult result =
+          MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{})->Update(scene.Input(frame));
       EXPECT_TRUE(result.finger_found) << "seed " << seed;
       gaps_m.push_back(result.gap_m);
       n_contact += result.contact ? 1 : 0;
@@ -279,19 +297,10 @@ TEST(TouchDetectorTest, DefaultReadsAFingerPointingAwayFromTheCameraAsTouching) 
 // max_missing_frames frames without a pose, as it survives them without a finger, and then
 // ends. The thesis' detector, which has no hysteresis, ends it at once.
 TEST(TouchDetectorTest, AHeldTouchSurvivesAMomentsLossOfThePose) {
-  const Mesh mug = MakeMug();
-  const PreparedModel model = Prepare(mug);
-  const Mesh hand = MakeHandMesh();
-  const Pose camera_T_model = MugFacingTheCamera();
-  const SceneObject mug_object{&mug, camera_T_model, Rgb8{25, 40, 110}, 1};
-  const Eigen::Vector3f target_camera = SurfaceAt(IdealFrame({mug_object}), camera_T_model, Eigen::Vector3f(0.02F, -0.03F, 0.05F));
-  const RgbdFrame touched = IdealFrame({mug_object, HandTouching(hand, target_camera)});
+  const FingerOnTheMug scene;
+  const RgbdFrame touched = IdealFrame(scene.Objects());
   const ZoneSet zones = MugStudyZones(1, MugParams{}, -0.5F * std::numbers::pi_v<float>);  // its front facing the camera
-  TouchInput input;
-  input.frame = &touched;
-  input.model = &model;
-  input.mesh = &mug;
-  input.camera_T_model = camera_T_model;
+  TouchInput input = scene.Input(touched);
   input.zones = &zones;
   const TouchParams params;
   for (const TouchKind kind : {TouchKind::kDefault, TouchKind::kThesis}) {
