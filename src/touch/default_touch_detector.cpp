@@ -555,7 +555,7 @@ TouchResult DefaultTouchDetector::Update(const TouchInput& input) {
              input.frame->depth.height != input.frame->intrinsics.height_px) {
     result.problem = "touch: the depth image's size differs from its intrinsics'";
   } else if (!input.tracked) {
-    result.problem = "the object is not tracked";
+    result.problem = kNotTrackedProblem;
   }
   if (!result.problem.empty()) {
     ApplyHysteresis(input, result);

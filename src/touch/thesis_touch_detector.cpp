@@ -70,7 +70,7 @@ TouchResult ThesisTouchDetector::Update(const TouchInput& input) {
     return result;
   };
   if (!input.tracked) {
-    result.problem = "the object is not tracked";  // (no hysteresis: a touch ends at once)
+    result.problem = kNotTrackedProblem;  // (no hysteresis: a touch ends at once)
   } else if (input.frame == nullptr || input.frame->depth.empty()) {
     result.problem = "touch.thesis: the frame has no depth image";
   } else if (input.model == nullptr) {

@@ -182,6 +182,9 @@ struct TouchInput {
   std::optional<Plane> ground_camera;               // the supporting plane, when known
 };
 
+// TouchResult::problem of a frame whose TouchInput::tracked is false (both detectors).
+inline constexpr std::string_view kNotTrackedProblem = "the object is not tracked";
+
 struct TouchResult {
   bool valid = false;           // the input was usable (a frame with depth, a model in front of the camera)
   std::string problem;          // why not, when !valid
