@@ -11,7 +11,8 @@ figures, with the error-against-distance plots of the first scene.
 
 The defaults are the full study (36,768 frames: 12 scenes of 1,532 per object; 46 minutes
 on two cores here, most of it the thesis' tracker); --laps 0.5 --orientations 1 --directions 1
-gives a quick look. --jobs scenes are tracked at once (default: the cores).
+gives a quick look. --jobs scenes are tracked at once (default: the cores). After a change to
+one tracker, --reuse --trackers default re-runs only ours on the study kept in --work.
 
 For the mug it also reports the rotation error where the handle is in view (the camera's
 azimuth about the mug's axis from the handle within 148°; beyond it the cup hides the handle)
@@ -104,16 +105,32 @@ def main() -> int:
     parser.add_argument("--work", type=pathlib.Path, default=REPO / "build" / "tracking-results")
     parser.add_argument("--out", type=pathlib.Path, default=REPO / "docs" / "results" / "tracking.md")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="scenes tracked at once")
+    parser.add_argument("--reuse", action="store_true",
+                        help="keep --work: its simulated study (made with the same --laps, --orientations, "
+                             "--directions) and the outputs of the trackers not named in --trackers")
+    parser.add_argument("--trackers", default="default,thesis",
+                        help="the trackers to run (comma-separated); with --reuse the others' outputs are read")
     args = parser.parse_args()
+    run_trackers = {name for name in args.trackers.split(",") if name}
+    if not run_trackers <= {"default", "thesis"}:
+        print(f"tracking_results: --trackers {args.trackers}: expected default, thesis or both", file=sys.stderr)
+        return 2
+    if run_trackers != {"default", "thesis"} and not args.reuse:
+        print("tracking_results: --trackers without both needs --reuse (the other's outputs come from --work)",
+              file=sys.stderr)
+        return 2
     if not BINARY.exists():
         print(f"tracking_results: {BINARY} is missing; run ./setup.sh build first", file=sys.stderr)
         return 1
-    shutil.rmtree(args.work, ignore_errors=True)
-    args.work.mkdir(parents=True)
+    if not args.reuse:
+        shutil.rmtree(args.work, ignore_errors=True)
+    args.work.mkdir(parents=True, exist_ok=True)
     figures = args.out.parent / "figures"
     figures.mkdir(parents=True, exist_ok=True)
 
     def simulate(obj: str) -> None:
+        if args.reuse and (args.work / obj / "test").is_dir():
+            return
         run("simulate", "track-study", "-o", str(args.work / obj), "--object", obj,
             "--set", f"sim.track_study.laps={args.laps}",
             "--set", f"sim.track_study.n_orientations={args.orientations}",
@@ -122,6 +139,10 @@ def main() -> int:
     def track_and_score(obj: str, scene: pathlib.Path, tracker: str) -> dict:
         tum = args.work / f"{obj}-{scene.name}-{tracker}.txt"
         report = args.work / f"{obj}-{scene.name}-{tracker}.json"
+        if tracker not in run_trackers:
+            if not report.exists():
+                raise SystemExit(f"tracking_results: --reuse: {report} is missing; run {tracker} too (--trackers)")
+            return json.loads(report.read_text())
         run("track", "--model", obj, "--input", str(scene), "--tracker", tracker, "--tum", str(tum),
             "--out", str(args.work / f"{obj}-{scene.name}-{tracker}.jsonl"))
         eval_args = ["eval", "--estimate", str(tum), "--truth", str(scene / "mocap_groundtruth.txt"),

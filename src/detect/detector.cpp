@@ -1029,8 +1029,25 @@ Detector& Detector::operator=(Detector&&) noexcept = default;
 
 const DetectParams& Detector::params() const { return impl_->params; }
 
-DetectResult Detector::Detect(const RgbdFrame& frame, const std::optional<Plane>& ground_camera) {
+namespace {
+
+// Holds a prior in the detector for one search.
+struct PriorScope {
+  PriorScope(std::optional<DetectPrior>& slot, const std::optional<DetectPrior>& prior) : slot_(slot) { slot_ = prior; }
+  ~PriorScope() { slot_.reset(); }
+  PriorScope(const PriorScope&) = delete;
+  PriorScope& operator=(const PriorScope&) = delete;
+
+ private:
+  std::optional<DetectPrior>& slot_;
+};
+
+}  // namespace
+
+DetectResult Detector::Detect(const RgbdFrame& frame, const std::optional<Plane>& ground_camera,
+                              const std::optional<DetectPrior>& prior) {
   const auto start_time = Clock::now();
+  const PriorScope prior_scope(impl_->prior, prior);
   DetectResult result;
   if (frame.depth.empty()) {
     result.reason = "the frame has no depth image";
@@ -1056,11 +1073,7 @@ DetectResult Detector::Detect(const PointCloud& cloud_camera, const CameraIntrin
                               const std::optional<Plane>& ground_camera, const std::optional<DetectPrior>& prior) {
   const auto start_time = Clock::now();
   impl_->PrepareImage(intrinsics);
-  impl_->prior = prior;
-  struct Forget {
-    Impl& impl;
-    ~Forget() { impl.prior.reset(); }
-  } forget{*impl_};
+  const PriorScope prior_scope(impl_->prior, prior);
   return impl_->Run(cloud_camera, ground_camera, DetectResult{}, start_time);
 }
 

@@ -176,6 +176,22 @@ std::optional<Vector6f> Step(const Normals6& normals, const IcpParams& params, c
   return delta.cast<float>();
 }
 
+// `normals` with the prior's term added: the centre c moves by t + w × c under the twist
+// (t, w), so its Jacobian is [I, −[c]×].
+Normals6 WithPrior(Normals6 normals, const std::optional<IcpCentrePrior>& prior, const Eigen::Vector3f& centre_model,
+                   const Eigen::Vector3f& centre_camera) {
+  if (!prior || !(prior->weight > 0.0F)) return normals;
+  Eigen::Matrix<double, 3, 6> jacobian;
+  jacobian.leftCols<3>().setIdentity();
+  const Eigen::Vector3d c = centre_camera.cast<double>();
+  jacobian.rightCols<3>() << 0.0, c.z(), -c.y(), -c.z(), 0.0, c.x(), c.y(), -c.x(), 0.0;
+  const Eigen::Vector3d residual = (centre_camera - prior->camera_T_model * centre_model).cast<double>();
+  const double weight = prior->weight;
+  normals.h.noalias() += weight * jacobian.transpose() * jacobian;
+  normals.g.noalias() += weight * jacobian.transpose() * residual;
+  return normals;
+}
+
 // The result's statistics from one linearisation.
 void SetStatistics(const Normals6& normals, IcpResult& result) {
   result.n_candidates = normals.n_candidates;
@@ -189,7 +205,7 @@ void SetStatistics(const Normals6& normals, IcpResult& result) {
 }  // namespace
 
 IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& camera_T_model_initial,
-                 const IcpParams& params) {
+                 const IcpParams& params, const std::optional<IcpCentrePrior>& prior) {
   if (model.points_model == nullptr || model.normals_model == nullptr ||
       model.points_model->size() != model.normals_model->size()) {
     throw Error("ICP: the template needs points and as many normals");
@@ -220,7 +236,8 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
     for (int iteration = 0; iteration < params.nearest_iterations && measured.size() > 0; ++iteration) {
       const Normals6 normals = LineariseNearest(model, measured, result.camera_T_model, params);
       if (normals.n_pairs < params.min_correspondences) break;
-      const std::optional<Vector6f> delta = Step(normals, params, result.camera_T_model * centre_model);
+      const Eigen::Vector3f centre_camera = result.camera_T_model * centre_model;
+      const std::optional<Vector6f> delta = Step(WithPrior(normals, prior, centre_model, centre_camera), params, centre_camera);
       if (!delta) break;
       result.camera_T_model = ExpSE3(*delta) * result.camera_T_model;
       if (delta->head<3>().norm() < params.stop_translation_m && delta->tail<3>().norm() < params.stop_rotation_rad) break;
@@ -234,7 +251,8 @@ IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& ca
       result.converged = false;
       return result;
     }
-    const std::optional<Vector6f> delta = Step(normals, params, result.camera_T_model * centre_model);
+    const Eigen::Vector3f centre_camera = result.camera_T_model * centre_model;
+    const std::optional<Vector6f> delta = Step(WithPrior(normals, prior, centre_model, centre_camera), params, centre_camera);
     if (!delta) return result;
     result.camera_T_model = ExpSE3(*delta) * result.camera_T_model;
     if (delta->head<3>().norm() < params.stop_translation_m && delta->tail<3>().norm() < params.stop_rotation_rad) {

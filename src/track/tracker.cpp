@@ -40,6 +40,7 @@ void ObjectTracker::Start(const Pose& camera_T_model, double timestamp_s) {
   last_timestamp_s_ = timestamp_s;
   has_velocity_ = false;
   frames_lost_ = 0;
+  seen_ = true;
 }
 
 Pose ObjectTracker::Predicted(double timestamp_s) const {
@@ -58,11 +59,22 @@ Pose ObjectTracker::Predicted(double timestamp_s) const {
 // One tracking step from the predicted pose. A pose farther from the last than the object
 // can have moved is no track: ICP slid along a surface it fits (it once slid 180 mm in one
 // frame, at quality 0.51, onto a hand).
+// Nor farther from the predicted pose than a hand accelerates an object: ICP that jumped
+// into the support or the table behind (most of the template then reads as occluded) lands
+// centimetres from a prediction the object's steady motion made good to a millimetre.
 TrackResult ObjectTracker::Follow(const RgbdFrame& frame) {
-  TrackResult result = FollowFrom(frame, Predicted(frame.timestamp_s));
+  const Pose predicted = Predicted(frame.timestamp_s);
+  TrackResult result = FollowFrom(frame, predicted);
   const auto dt_s = static_cast<float>(std::max(0.0, frame.timestamp_s - last_timestamp_s_));
-  const float moved_m = (result.camera_T_model * model_->center_model - last_camera_T_model_ * model_->center_model).norm();
+  const Eigen::Vector3f centre = result.camera_T_model * model_->center_model;
+  const float moved_m = (centre - last_camera_T_model_ * model_->center_model).norm();
   if (moved_m > params_.max_speed_m_per_s * dt_s + params_.slide_margin_m) result.valid = false;
+  if (has_velocity_ && params_.predict) {
+    const float off_prediction_m = (centre - predicted * model_->center_model).norm();
+    if (off_prediction_m > 0.5F * params_.max_acceleration_m_per_s2 * dt_s * dt_s + params_.prediction_margin_m) {
+      result.valid = false;
+    }
+  }
   return result;
 }
 
@@ -74,7 +86,7 @@ TrackResult ObjectTracker::FollowFrom(const RgbdFrame& frame, const Pose& predic
                           model_->view_points.begin() + model_->view_start[view + 1]);
   const IcpTemplate model{&model_->points_model, &model_->normals_model, &template_subset_};
   const IcpScene scene{&frame.depth, frame.depth_unit_m, frame.intrinsics};
-  const IcpResult icp = RunIcp(model, scene, predicted, icp_);
+  const IcpResult icp = RunIcp(model, scene, predicted, icp_, IcpCentrePrior{predicted, params_.centre_prior_weight});
 
   TrackResult result;
   const int n_in_view = icp.n_candidates - icp.n_occluded;
@@ -151,6 +163,15 @@ bool ObjectTracker::TurnVisible(std::size_t view) {
   return turn_visible_[view] == 1;
 }
 
+// The turns the object can have made since its last pose: none past a half turn.
+std::optional<DetectPrior> ObjectTracker::TurnPrior(double timestamp_s) const {
+  DetectPrior prior;
+  prior.camera_T_model = last_camera_T_model_;
+  prior.max_turn_rad = params_.max_angular_speed_rad_s * static_cast<float>(std::max(0.0, timestamp_s - last_timestamp_s_)) +
+                       params_.near_turn_margin_deg * kDegToRad;
+  return prior;
+}
+
 std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const std::optional<Plane>& ground_camera) {
   DetectResult found;
   const bool near_last = state_ == TrackState::kLost && frames_lost_ <= params_.lost_frames_before_global;
@@ -171,10 +192,7 @@ std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const 
     }
     // Nor has it turned faster than a hand turns it: a mug hidden for a moment has not
     // turned over, though depth may fit it so, seen from its side, half hidden.
-    DetectPrior prior;
-    prior.camera_T_model = last_camera_T_model_;
-    prior.max_turn_rad = params_.max_angular_speed_rad_s * static_cast<float>(std::max(0.0, frame.timestamp_s - last_timestamp_s_)) +
-                         params_.near_turn_margin_deg * kDegToRad;
+    const DetectPrior prior = *TurnPrior(frame.timestamp_s);
     found = detector_.Detect(near, frame.intrinsics, ground_camera, prior);
     // The prior ranks the instances within it first. When there is none, an instance whose
     // z axis has tipped by more than the prior's turn (the mug found upside down, half
@@ -186,7 +204,10 @@ std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const 
       if (tip_cos < std::cos(prior.max_turn_rad)) return std::nullopt;
     }
   } else {
-    found = detector_.Detect(frame, ground_camera);
+    // Everywhere, and still ranking first the turns the object can have made since it was
+    // last seen: lost for a fifth of a second, a mug seen from its side at a low angle fits
+    // upside down as well (and is then followed so).
+    found = detector_.Detect(frame, ground_camera, seen_ ? TurnPrior(frame.timestamp_s) : std::nullopt);
   }
   if (!found.valid) return std::nullopt;
   return found.instances.front();
@@ -206,6 +227,18 @@ TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Pl
   if (state_ != TrackState::kTracking) {
     ++frames_lost_;
     if (state_ == TrackState::kLost && frames_lost_ > params_.lost_frames_before_global) state_ = TrackState::kDetecting;
+    // A frame after the loss, first a tracking step from the last pose: far off, in noisy
+    // depth, ICP can fall below the quality for a frame or two where the detector, in the
+    // same noise, fits the mug upside down as well as upright.
+    if (state_ == TrackState::kLost && frames_lost_ > 1 && params_.retrack_lost) {
+      result = Follow(frame);
+      if (result.valid) {
+        state_ = TrackState::kTracking;
+        frames_lost_ = 0;
+      }
+    }
+  }
+  if (state_ != TrackState::kTracking) {
     const bool due = frames_since_detect_ + 1 >= params_.detect_interval_frames;
     frames_since_detect_ = due ? 0 : frames_since_detect_ + 1;
     const std::optional<DetectInstance> found = due ? Find(frame, ground_camera) : std::nullopt;
@@ -241,7 +274,8 @@ TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Pl
       const float turn_rad = LogSO3(result.camera_T_model.linear() * last_camera_T_model_.linear().transpose()).norm();
       result.jumped = last_pose_jumped_ ||
                       turn_rad > params_.max_angular_speed_rad_s * std::max(dt_s, 0.0F) + params_.jump_margin_rad;
-      if (dt_s > 0.0F) {
+      // (Nor is the step from a corrected pose a motion: the velocity waits for the next.)
+      if (dt_s > 0.0F && !last_pose_jumped_) {
         // Of the centre, and the turn about it, smoothed over frames: ICP's frame-to-frame
         // jitter (large about an axis the depth cannot see, a mug's with its handle hidden)
         // must not be extrapolated into a spin.
@@ -260,6 +294,7 @@ TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Pl
     }
     last_camera_T_model_ = result.camera_T_model;
     last_timestamp_s_ = frame.timestamp_s;
+    seen_ = true;
   }
   last_pose_jumped_ = result.valid && (result.detected || result.turned);
   result.state = state_;

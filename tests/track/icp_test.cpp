@@ -132,6 +132,41 @@ TEST(IcpTest, PointsInFrontOfTheModelAreOccludersNotPairs) {
   EXPECT_LT(1000.0F * (result.camera_T_model.translation() - scene.camera_T_model.translation()).norm(), 0.5F);
 }
 
+// A template of the mug's side wall alone cannot see a slide along the mug's axis: ICP keeps
+// (nearly) whatever axial offset it starts with. The centre prior holds that direction to the
+// prior's pose, and hardly moves one the depth sees: a prior 3 mm off radially shifts the
+// result by under a tenth of that.
+TEST(IcpTest, TheCentrePriorHoldsADirectionTheDepthCannotSee) {
+  const IdealScene scene = Simulate(MakeMug(), 60.0F);
+  std::vector<std::uint32_t> wall;
+  for (const std::uint32_t i : VisibleVertices(scene.mesh, scene.camera_T_model)) {
+    if (std::abs(scene.mesh.normals[i].z()) < 0.1F) wall.push_back(i);
+  }
+  ASSERT_GT(wall.size(), 200U);
+  const IcpTemplate model{&scene.mesh.vertices, &scene.mesh.normals, &wall};
+  const IcpScene measured{&scene.frame.depth, scene.frame.depth_unit_m, scene.frame.intrinsics};
+  const Eigen::Vector3f axis = scene.camera_T_model.linear().col(2);
+  const Eigen::Vector3f radial = scene.camera_T_model.linear().col(0);
+  Pose start = scene.camera_T_model;
+  start.translation() += 0.008F * axis + 0.004F * radial;
+  const auto offset_mm = [&](const IcpResult& result, const Eigen::Vector3f& direction) {
+    return 1000.0F * direction.dot(result.camera_T_model.translation() - scene.camera_T_model.translation());
+  };
+  const IcpResult free = RunIcp(model, measured, start, IcpParams{});
+  EXPECT_GT(offset_mm(free, axis), 6.0F);  // the wall (its ends aside) cannot tell
+  EXPECT_NEAR(offset_mm(free, radial), 0.0F, 0.3F);
+
+  const IcpResult held = RunIcp(model, measured, start, IcpParams{}, IcpCentrePrior{scene.camera_T_model, 20.0F});
+  EXPECT_NEAR(offset_mm(held, axis), 0.0F, 0.3F);
+  EXPECT_NEAR(offset_mm(held, radial), 0.0F, 0.3F);
+
+  Pose prior_off = scene.camera_T_model;
+  prior_off.translation() += 0.003F * radial;
+  const IcpResult pulled = RunIcp(model, measured, start, IcpParams{}, IcpCentrePrior{prior_off, 20.0F});
+  EXPECT_LT(std::abs(offset_mm(pulled, radial)), 0.3F);
+  EXPECT_NEAR(offset_mm(pulled, axis), 0.0F, 0.3F);
+}
+
 TEST(IcpTest, MissingInputIsAnErrorAndAnEmptySceneDoesNotConverge) {
   const Mesh duck = MakeDuck();
   const DepthImage empty(640, 480);

@@ -210,6 +210,85 @@ TEST(TrackerTest, APoseFartherThanTheObjectCanHaveMovedIsLost) {
   }
 }
 
+// Nor is a pose farther from the predicted one than the object can have accelerated: the
+// mug slid steadily 4 mm a frame along the table, then jumped 15 mm aside in one frame
+// (as ICP jumps into the support), is lost when max_acceleration_m_per_s2 allows 13 mm off
+// the prediction and followed when it allows 57 mm.
+TEST(TrackerTest, APoseFartherFromThePredictionThanTheObjectCanAccelerateIsLost) {
+  const Mesh mug = MakeMug();
+  const StaticScene scene = MakeStaticScene(mug, StaticSceneParams{});
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  const auto at = [&](float along_m, float aside_m) {
+    Pose pose = scene.camera_T_model;
+    pose.translation() += scene.camera_T_model.linear() * Eigen::Vector3f(along_m, aside_m, 0.0F);
+    return pose;
+  };
+  constexpr int kSteadyFrames = 8;
+  constexpr double kDtS = 1.0 / 30.0;
+  for (const float max_acceleration_m_per_s2 : {20.0F, 100.0F}) {
+    SCOPED_TRACE("max acceleration " + std::to_string(max_acceleration_m_per_s2));
+    TrackerParams params;
+    params.max_acceleration_m_per_s2 = max_acceleration_m_per_s2;
+    params.prediction_margin_m = 0.002F;
+    params.detect_interval_frames = 1000;  // no detection finds it again
+    ObjectTracker tracker(MugModel(), params, IcpParams{}, DetectParams{});
+    tracker.Start(at(0.0F, 0.0F), 0.0);
+    for (int i = 1; i <= kSteadyFrames; ++i) {
+      const Pose truth = at(0.004F * static_cast<float>(i), 0.0F);
+      const TrackResult steady = tracker.Update(
+          simulator.Simulate({SceneObject{&mug, truth, Rgb8{}, 1}}, {scene.table}, i, i * kDtS), std::nullopt);
+      ASSERT_TRUE(steady.valid) << "frame " << i;
+      ASSERT_LT(CentreErrorM(MugModel(), steady.camera_T_model, truth), 0.003F) << "frame " << i;
+    }
+    const int jump_frame = kSteadyFrames + 1;
+    const Pose jumped = at(0.004F * static_cast<float>(jump_frame), 0.015F);
+    const TrackResult after = tracker.Update(
+        simulator.Simulate({SceneObject{&mug, jumped, Rgb8{}, 1}}, {scene.table}, jump_frame, jump_frame * kDtS),
+        std::nullopt);
+    const bool allowed = 0.015 <= 0.5 * max_acceleration_m_per_s2 * kDtS * kDtS + params.prediction_margin_m;
+    EXPECT_EQ(after.valid, allowed);
+    EXPECT_EQ(tracker.state(), allowed ? TrackState::kTracking : TrackState::kLost);
+    if (allowed) {
+      EXPECT_LT(CentreErrorM(MugModel(), after.camera_T_model, jumped), 0.003F);
+    }
+  }
+}
+
+// Lost for a frame (no depth of it), the mug is tracked again from its last pose in the
+// next frame, without the detector (retrack_lost); without the retry it stays lost until a
+// detection.
+TEST(TrackerTest, ALostObjectIsTrackedAgainFromItsLastPose) {
+  const Mesh mug = MakeMug();
+  const StaticScene scene = MakeStaticScene(mug, StaticSceneParams{});
+  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  for (const bool retrack : {true, false}) {
+    SCOPED_TRACE(retrack ? "retrack" : "no retrack");
+    TrackerParams params;
+    params.retrack_lost = retrack;
+    params.detect_interval_frames = 1000;  // no detection finds it again
+    ObjectTracker tracker(MugModel(), params, IcpParams{}, DetectParams{});
+    tracker.Start(scene.camera_T_model, 0.0);
+    RgbdFrame frame = simulator.Simulate({SceneObject{&mug, scene.camera_T_model, Rgb8{}, 1}}, {scene.table}, 0, 0.0);
+    ASSERT_TRUE(tracker.Update(frame, std::nullopt).valid);
+    RgbdFrame blank = frame;
+    std::fill(blank.depth.pixels.begin(), blank.depth.pixels.end(), std::uint16_t{0});
+    blank.timestamp_s = 1.0 / 30.0;
+    EXPECT_FALSE(tracker.Update(blank, std::nullopt).valid);
+    EXPECT_EQ(tracker.state(), TrackState::kLost);
+    for (int i = 2; i <= 3; ++i) {
+      frame.timestamp_s = i / 30.0;
+      const TrackResult again = tracker.Update(frame, std::nullopt);
+      const bool expect_valid = retrack;
+      EXPECT_EQ(again.valid, expect_valid) << "frame " << i;
+      if (expect_valid) {
+        EXPECT_FALSE(again.detected);  // a tracking step, not the detector's pose
+        EXPECT_EQ(tracker.state(), TrackState::kTracking);
+        EXPECT_LT(CentreErrorM(MugModel(), again.camera_T_model, scene.camera_T_model), 0.003F);
+      }
+    }
+  }
+}
+
 TEST(PipelineTest, TracksTwoObjectsInOneSceneEachWithItsOwnId) {
   const Mesh mug = MakeMug();
   const Mesh duck = MakeDuck();

@@ -282,8 +282,10 @@ class Detector {
 
   // The model in `frame`. `ground_camera`: the supporting plane (PlaneFromPixels,
   // FitGroundPlane); without one it is fitted when fit_ground_plane. Throws Error only for
-  // unusable intrinsics; a frame without depth is valid == false with the reason.
-  [[nodiscard]] DetectResult Detect(const RgbdFrame& frame, const std::optional<Plane>& ground_camera = std::nullopt);
+  // unusable intrinsics; a frame without depth is valid == false with the reason. `prior`:
+  // as below.
+  [[nodiscard]] DetectResult Detect(const RgbdFrame& frame, const std::optional<Plane>& ground_camera = std::nullopt,
+                                    const std::optional<DetectPrior>& prior = std::nullopt);
 
   // The same for a cloud in the camera frame; `intrinsics` give the image the points are
   // projected into for verification (their pixel_index when they have one). `prior`: where

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -78,6 +79,17 @@ struct IcpScene {
   CameraIntrinsics intrinsics;
 };
 
+// A prior on where the model's centre (its points' mean) is, that of a pose (a tracker's
+// prediction): the cost gains weight × |centre − the pose's centre|² (metres; a
+// point-to-plane pair adds r², so the weight counts as that many pairs along every
+// direction). Directions the depth constrains hardly feel it; one it does not (a mug seen
+// from its side at a low angle slides along its axis at no cost) is held there instead of
+// drifting.
+struct IcpCentrePrior {
+  Pose camera_T_model = Pose::Identity();
+  float weight = 0.0F;
+};
+
 struct IcpResult {
   Pose camera_T_model = Pose::Identity();
   bool converged = false;             // stopped by the update threshold, with enough pairs
@@ -98,6 +110,6 @@ struct IcpResult {
 // Refines camera_T_model_initial. Throws Error when the template or scene is missing or
 // their sizes disagree.
 [[nodiscard]] IcpResult RunIcp(const IcpTemplate& model, const IcpScene& scene, const Pose& camera_T_model_initial,
-                               const IcpParams& params);
+                               const IcpParams& params, const std::optional<IcpCentrePrior>& prior = std::nullopt);
 
 }  // namespace touchtrack

@@ -46,9 +46,13 @@ struct TrackerParams {
   bool predict = true;                  // constant-velocity prediction of the next pose
   float max_speed_m_per_s = 3.0F;       // faster predicted motion is not trusted (prediction dropped)
   float slide_margin_m = 0.03F;         // a tracked centre farther from the last than that speed allows + this: lost
+  float max_acceleration_m_per_s2 = 20.0F;  // a tracked centre farther from the predicted one than this allows
+  float prediction_margin_m = 0.01F;    //   over the time since + this: lost
   float max_angular_speed_rad_s = 3.0F; // the predicted turn rate is capped here; a faster turn is a correction
   float jump_margin_rad = 0.05F;        //   (a jump, not motion) when faster by more than this
+  float centre_prior_weight = 20.0F;    // ICP holds the centre to the predicted one as this many point pairs would
   float velocity_smoothing = 0.6F;      // share of the previous velocity kept when a new one is measured
+  bool retrack_lost = true;             // while lost near the last pose, first try tracking from it
   int lost_frames_before_global = 5;    // frames of re-detection near the last pose before searching everywhere
   float near_radius_ratio = 1.5F;       // the crop for re-detection near the last pose: this × diameter around it
   float near_turn_margin_deg = 30.0F;   //   and its instances turned from the last pose by at most max_angular_speed_rad_s
@@ -73,13 +77,25 @@ struct TrackerParams {
     v("slide_margin_m", slide_margin_m, ParamRange{0.0, 10.0},
       "a tracked pose whose centre lies farther from the last than max_speed_m_per_s × the time since + this is "
       "lost: ICP slid along a surface it fits (a hand, the table), the object did not move so fast");
+    v("max_acceleration_m_per_s2", max_acceleration_m_per_s2, ParamRange{0.0, 1000.0},
+      "while the motion is predicted, a tracked pose whose centre lies farther from the predicted one than this "
+      "acceleration allows over the time since (½·a·t²), + prediction_margin_m, is lost: ICP jumped into the "
+      "support or the table, the object did not change its speed so fast");
+    v("prediction_margin_m", prediction_margin_m, ParamRange{0.0, 10.0},
+      "the margin of that test, for the prediction's own error (its velocity is smoothed over frames)");
     v("max_angular_speed_rad_s", max_angular_speed_rad_s, ParamRange{0.0, 100.0},
       "the predicted turn rate is capped at this (a hand turns an object at a few rad/s); a faster turn from frame "
       "to frame is ICP correcting the pose, not motion");
     v("jump_margin_rad", jump_margin_rad, ParamRange{0.0, 3.15},
       "a frame-to-frame turn counts as a jump when it exceeds max_angular_speed_rad_s by more than this");
+    v("centre_prior_weight", centre_prior_weight, ParamRange{0.0, 1e6},
+      "ICP's pull of the model's centre toward the predicted one, counted in point pairs (a pair's residual along "
+      "every direction): a direction the depth hardly constrains (a mug seen from its side low down slides along its "
+      "axis at no cost) stays where the motion says, one it constrains does not feel it (0: none)");
     v("velocity_smoothing", velocity_smoothing, ParamRange{0.0, 0.99},
       "share of the previous velocity kept when a new one is measured: higher is steadier, lags more");
+    v("retrack_lost", retrack_lost, ParamRange{},
+      "from the frame after a loss, first try a tracking step from the last pose, then re-detection near it");
     v("lost_frames_before_global", lost_frames_before_global, ParamRange{0, 100000},
       "frames of re-detection near the last pose before the detector searches the whole frame");
     v("near_radius_ratio", near_radius_ratio, ParamRange{0.1, 100.0},
@@ -156,6 +172,7 @@ class ObjectTracker final : public Tracker {
   [[nodiscard]] bool TurnVisible(std::size_t view);
   [[nodiscard]] std::optional<DetectInstance> Find(const RgbdFrame& frame, const std::optional<Plane>& ground_camera);
   [[nodiscard]] Pose Predicted(double timestamp_s) const;
+  [[nodiscard]] std::optional<DetectPrior> TurnPrior(double timestamp_s) const;
 
   const PreparedModel* model_;
   TrackerParams params_;
@@ -167,6 +184,7 @@ class ObjectTracker final : public Tracker {
   Eigen::Vector3f velocity_m_per_s_ = Eigen::Vector3f::Zero();  // of the model's centre, camera frame
   Eigen::Vector3f angular_velocity_ = Eigen::Vector3f::Zero();  // rad/s, camera frame, about the centre
   bool has_velocity_ = false;
+  bool seen_ = false;  // a pose has been tracked (or given): the last one bounds the turn since
   int frames_lost_ = 0;
   int frames_since_detect_ = 0;
   int frames_since_recheck_ = 0;
