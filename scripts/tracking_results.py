@@ -98,6 +98,7 @@ def handle_figures(scene: pathlib.Path, tum: pathlib.Path) -> tuple:
 
 
 def main() -> int:
+    global BINARY
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--laps", type=float, default=3.0)
     parser.add_argument("--orientations", type=int, default=6)
@@ -105,12 +106,15 @@ def main() -> int:
     parser.add_argument("--work", type=pathlib.Path, default=REPO / "build" / "tracking-results")
     parser.add_argument("--out", type=pathlib.Path, default=REPO / "docs" / "results" / "tracking.md")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="scenes tracked at once")
+    parser.add_argument("--binary", type=pathlib.Path, default=BINARY,
+                        help="the touchtrack to run (a copy keeps a long run safe from rebuilds)")
     parser.add_argument("--reuse", action="store_true",
                         help="keep --work: its simulated study (made with the same --laps, --orientations, "
                              "--directions) and the outputs of the trackers not named in --trackers")
     parser.add_argument("--trackers", default="default,thesis",
                         help="the trackers to run (comma-separated); with --reuse the others' outputs are read")
     args = parser.parse_args()
+    BINARY = args.binary
     run_trackers = {name for name in args.trackers.split(",") if name}
     if not run_trackers <= {"default", "thesis"}:
         print(f"tracking_results: --trackers {args.trackers}: expected default, thesis or both", file=sys.stderr)

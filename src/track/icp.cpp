@@ -68,6 +68,24 @@ float MeasuredDepth(const IcpScene& scene, int u, int v, int radius, float expec
   return best;
 }
 
+// Whether a depth jump to something farther by more than min_jump_m lies within `reach_px`
+// of (u, v) along the image's rows or columns: the pixel is at a foreground edge, where a
+// depth camera spreads the foreground's depth outward (a Kinect v1 by a pixel or two).
+bool NearForegroundEdge(const DepthImage& depth, float unit_m, int u, int v, float z_m, int reach_px, float min_jump_m) {
+  const std::uint16_t far_raw = static_cast<std::uint16_t>(std::min(65535.0F, (z_m + min_jump_m) / unit_m));
+  for (int d = 1; d <= reach_px; ++d) {
+    const int xs[4] = {u - d, u + d, u, u};
+    const int ys[4] = {v, v, v - d, v + d};
+    for (int k = 0; k < 4; ++k) {
+      if (xs[k] < 0 || ys[k] < 0 || xs[k] >= depth.width || ys[k] >= depth.height) continue;
+      const std::uint16_t raw = depth.pixels[static_cast<std::size_t>(ys[k]) * static_cast<std::size_t>(depth.width) +
+                                             static_cast<std::size_t>(xs[k])];
+      if (raw > far_raw) return true;
+    }
+  }
+  return false;
+}
+
 // One linearisation at camera_T_model: the point-to-plane normal equations.
 Normals6 Linearise(const IcpTemplate& model, const IcpScene& scene, const Pose& camera_T_model, const IcpParams& params) {
   Normals6 out;
@@ -92,6 +110,12 @@ Normals6 Linearise(const IcpTemplate& model, const IcpScene& scene, const Pose& 
     if (z == 0.0F) continue;
     if (z < p.z() - params.occluder_margin_m) {
       ++out.n_occluded;
+      continue;
+    }
+    // (Its spread depth would pull a surface seen edge-on, a mug's rim, out to it.)
+    if (params.edge_reach_px > 0 &&
+        NearForegroundEdge(*scene.depth, scene.depth_unit_m, ui, vi, z, params.edge_reach_px, params.edge_min_jump_m)) {
+      --out.n_candidates;
       continue;
     }
     const Eigen::Vector3f q = k.Unproject(static_cast<float>(ui), static_cast<float>(vi), z);

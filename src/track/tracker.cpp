@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "touchtrack/scene/unproject.h"
@@ -96,6 +97,7 @@ TrackResult ObjectTracker::FollowFrom(const RgbdFrame& frame, const Pose& predic
   result.n_occluded = icp.n_occluded;
   result.icp_iterations = icp.n_iterations;
   result.camera_T_model = icp.camera_T_model;
+  result.translation_information = icp.hessian.topLeftCorner<3, 3>();
   // From where depth cannot see the turn about the model's z axis (a mug's handle hidden),
   // ICP's turn about it is noise. (Holding that turn to the prediction made the track
   // study's errors larger, not smaller: see the issue 7 note.)
@@ -285,6 +287,15 @@ TrackResult ObjectTracker::Update(const RgbdFrame& frame, const std::optional<Pl
             LogSO3(result.camera_T_model.linear() * last_camera_T_model_.linear().transpose()) / dt_s;
         const float keep = has_velocity_ ? params_.velocity_smoothing : 0.0F;
         velocity_m_per_s_ = keep * velocity_m_per_s_ + (1.0F - keep) * velocity;
+        // Along a direction the depth hardly saw (a mug's axis, seen from its side low down),
+        // the pose went where the prior put it, the prediction: a velocity there would only
+        // carry itself on (the mug once rose 18 mm in 14 frames so). The object stays put there.
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> information(result.translation_information);
+        for (int k = 0; k < 3; ++k) {
+          if (information.eigenvalues()(k) >= params_.min_velocity_information) continue;
+          const Eigen::Vector3f direction = information.eigenvectors().col(k);
+          velocity_m_per_s_ -= direction.dot(velocity_m_per_s_) * direction;
+        }
         angular_velocity_ = keep * angular_velocity_ + (1.0F - keep) * angular;
         if (angular_velocity_.norm() > params_.max_angular_speed_rad_s) {
           angular_velocity_ *= params_.max_angular_speed_rad_s / angular_velocity_.norm();

@@ -77,6 +77,38 @@ void FollowTheMugAlongTheThesisTrack(std::uint64_t sensor_seed) {
   EXPECT_LT(max_axis_deg, 5.0F);
 }
 
+// A depth camera spreads the foreground's depth a pixel or two outward at its edges (the
+// simulated Kinect's boundary bleeding). Over the mug's rim, seen nearly edge-on from the
+// track study's low camera, the spread depth pulled the tracked mug up along its axis by
+// 1-2 mm; the pixels near a jump to farther depth (track.icp.edge_reach_px) pair with nothing.
+TEST(TrackerTest, DepthSpreadOverTheRimDoesNotLiftTheMug) {
+  TrackStudyParams study;
+  study.n_orientations = 1;
+  study.n_directions = 1;
+  study.laps = 0.25F;
+  const TrackStudyScenario scenario({ScenarioModel{1, "mug", MakeMug()}}, study);
+  testing::ScenarioFrames frames(scenario, 7);
+  const auto mean_lift_mm = [&](int edge_reach_px) {
+    PipelineParams params;
+    params.icp.edge_reach_px = edge_reach_px;
+    Pipeline pipeline({{&MugModel(), "mug"}}, params);
+    double sum_mm = 0.0;
+    int n = 0;
+    for (int i = 0; i < frames.size(); ++i) {
+      const TrackResult track = pipeline.Process(frames.Frame(i)).objects.front().track;
+      if (!track.valid) continue;
+      const Pose& truth = frames.world().truth.front().camera_T_model;
+      sum_mm += 1000.0 * truth.linear().col(2).dot(track.camera_T_model.translation() - truth.translation());
+      ++n;
+    }
+    return n > 0 ? sum_mm / n : 0.0;
+  };
+  const double lift_unfiltered_mm = mean_lift_mm(0);
+  const double lift_mm = mean_lift_mm(IcpParams{}.edge_reach_px);
+  EXPECT_GT(lift_unfiltered_mm, 0.8);  // 1.1 mm on this run
+  EXPECT_LT(std::abs(lift_mm), 0.4);   // 0.1 mm
+}
+
 // Three noise draws: with the hidden handle, an uncapped Gauss-Newton step once turned the
 // mug by 120-150 degrees about its axis in one frame (seeds 2 and 5), carrying it 41-75 mm.
 TEST(TrackerTest, FollowsTheMugAlongTheThesisTrackWithinMillimetres) {

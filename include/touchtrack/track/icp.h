@@ -38,6 +38,8 @@ struct IcpParams {
   float stop_rotation_rad = 1e-5F;     // … this ends the iterations
   float max_step_rotation_rad = 0.3F;  // a Gauss-Newton step turns the object about its centre by at most this
   int search_radius_px = 0;            // 0: the projected pixel only; r: the nearest depth within ±r px
+  int edge_reach_px = 3;               // a measured pixel this close to a jump to farther depth is no pair (0: any is)
+  float edge_min_jump_m = 0.03F;       //   a jump by at least this
 
   template <class Visitor>
   void VisitFields(Visitor& v) {
@@ -61,6 +63,12 @@ struct IcpParams {
       "a Gauss-Newton step turns the object about its centre by at most this (its centre moves as the step moves "
       "it): along a nearly unobservable turn (a mug's axis, the handle hidden) one step turned by 100 degrees and "
       "more, a screw about the camera that carried the model centimetres away");
+    v("edge_reach_px", edge_reach_px, ParamRange{0, 10},
+      "a measured pixel within this many pixels (along a row or column) of a jump to depth farther by "
+      "edge_min_jump_m is no pair: a depth camera spreads the foreground's depth outward at its edges (a Kinect v1 "
+      "by a pixel or two, blurred further by its lateral noise), and that spread pulled a surface seen edge-on, a "
+      "mug's rim, up by 2 mm (0: every pixel pairs)");
+    v("edge_min_jump_m", edge_min_jump_m, ParamRange{0.0, 1.0}, "the depth jump of that edge");
     v("search_radius_px", search_radius_px, ParamRange{0, 5}, "look for the nearest depth within ± this many pixels");
   }
 };

@@ -51,6 +51,7 @@ struct TrackerParams {
   float max_angular_speed_rad_s = 3.0F; // the predicted turn rate is capped here; a faster turn is a correction
   float jump_margin_rad = 0.05F;        //   (a jump, not motion) when faster by more than this
   float centre_prior_weight = 20.0F;    // ICP holds the centre to the predicted one as this many point pairs would
+  float min_velocity_information = 40.0F;  // the velocity is dropped along directions ICP saw less than this (pairs)
   float velocity_smoothing = 0.6F;      // share of the previous velocity kept when a new one is measured
   bool retrack_lost = true;             // while lost near the last pose, first try tracking from it
   int lost_frames_before_global = 5;    // frames of re-detection near the last pose before searching everywhere
@@ -92,6 +93,9 @@ struct TrackerParams {
       "ICP's pull of the model's centre toward the predicted one, counted in point pairs (a pair's residual along "
       "every direction): a direction the depth hardly constrains (a mug seen from its side low down slides along its "
       "axis at no cost) stays where the motion says, one it constrains does not feel it (0: none)");
+    v("min_velocity_information", min_velocity_information, ParamRange{0.0, 1e6},
+      "the velocity keeps no part along a direction the depth constrained less than this (ICP's information, in "
+      "point pairs along it): there the pose is the prior's, and a velocity would carry itself on (0: keep all)");
     v("velocity_smoothing", velocity_smoothing, ParamRange{0.0, 0.99},
       "share of the previous velocity kept when a new one is measured: higher is steadier, lags more");
     v("retrack_lost", retrack_lost, ParamRange{},
@@ -133,6 +137,7 @@ struct TrackResult {
   int n_correspondences = 0;
   int n_occluded = 0;         // template points behind an occluder (a hand)
   int icp_iterations = 0;
+  Eigen::Matrix3f translation_information = Eigen::Matrix3f::Zero();  // ICP's JᵀWJ for the translation (pairs' worth)
   bool detected = false;      // the pose came from the detector this frame
   bool ambiguous = false;     // depth cannot see the turn about the model's z axis from here (a mug's handle hidden)
   bool turned = false;        // the turn test replaced the pose this frame
