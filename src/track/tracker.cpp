@@ -165,8 +165,9 @@ bool ObjectTracker::TurnVisible(std::size_t view) {
   return turn_visible_[view] == 1;
 }
 
-// The turns the object can have made since its last pose: none past a half turn.
-std::optional<DetectPrior> ObjectTracker::TurnPrior(double timestamp_s) const {
+// The turns the object can have made since its last pose: a hand turns it at
+// max_angular_speed_rad_s at most.
+DetectPrior ObjectTracker::TurnPrior(double timestamp_s) const {
   DetectPrior prior;
   prior.camera_T_model = last_camera_T_model_;
   prior.max_turn_rad = params_.max_angular_speed_rad_s * static_cast<float>(std::max(0.0, timestamp_s - last_timestamp_s_)) +
@@ -194,7 +195,7 @@ std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const 
     }
     // Nor has it turned faster than a hand turns it: a mug hidden for a moment has not
     // turned over, though depth may fit it so, seen from its side, half hidden.
-    const DetectPrior prior = *TurnPrior(frame.timestamp_s);
+    const DetectPrior prior = TurnPrior(frame.timestamp_s);
     found = detector_.Detect(near, frame.intrinsics, ground_camera, prior);
     // The prior ranks the instances within it first. When there is none, an instance whose
     // z axis has tipped by more than the prior's turn (the mug found upside down, half
@@ -209,7 +210,8 @@ std::optional<DetectInstance> ObjectTracker::Find(const RgbdFrame& frame, const 
     // Everywhere, and still ranking first the turns the object can have made since it was
     // last seen: lost for a fifth of a second, a mug seen from its side at a low angle fits
     // upside down as well (and is then followed so).
-    found = detector_.Detect(frame, ground_camera, seen_ ? TurnPrior(frame.timestamp_s) : std::nullopt);
+    found = detector_.Detect(frame, ground_camera,
+                             seen_ ? std::optional<DetectPrior>(TurnPrior(frame.timestamp_s)) : std::nullopt);
   }
   if (!found.valid) return std::nullopt;
   return found.instances.front();

@@ -177,7 +177,7 @@ class ObjectTracker final : public Tracker {
   [[nodiscard]] bool TurnVisible(std::size_t view);
   [[nodiscard]] std::optional<DetectInstance> Find(const RgbdFrame& frame, const std::optional<Plane>& ground_camera);
   [[nodiscard]] Pose Predicted(double timestamp_s) const;
-  [[nodiscard]] std::optional<DetectPrior> TurnPrior(double timestamp_s) const;
+  [[nodiscard]] DetectPrior TurnPrior(double timestamp_s) const;
 
   const PreparedModel* model_;
   TrackerParams params_;
