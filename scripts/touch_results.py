@@ -63,6 +63,7 @@ def percent(x) -> str:
 
 
 def main() -> int:
+    global BINARY
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--participants", type=int, default=16)
     parser.add_argument("--touches", type=int, default=10, help="touches of each zone per participant")
@@ -71,7 +72,10 @@ def main() -> int:
     parser.add_argument("--work", type=pathlib.Path, default=REPO / "build" / "touch-results")
     parser.add_argument("--out", type=pathlib.Path, default=REPO / "docs" / "results" / "touch.md")
     parser.add_argument("--reuse", action="store_true", help="score the study and track output already in --work")
+    parser.add_argument("--binary", type=pathlib.Path, default=BINARY,
+                        help="the touchtrack to run (a copy keeps a long run safe from rebuilds)")
     args = parser.parse_args()
+    BINARY = args.binary
     if not BINARY.exists():
         print(f"touch_results: {BINARY} is missing; run ./setup.sh build first", file=sys.stderr)
         return 1
