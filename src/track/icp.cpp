@@ -207,8 +207,7 @@ Normals6 WithPrior(Normals6 normals, const std::optional<IcpCentrePrior>& prior,
   if (!prior || !(prior->weight > 0.0F)) return normals;
   Eigen::Matrix<double, 3, 6> jacobian;
   jacobian.leftCols<3>().setIdentity();
-  const Eigen::Vector3d c = centre_camera.cast<double>();
-  jacobian.rightCols<3>() << 0.0, c.z(), -c.y(), -c.z(), 0.0, c.x(), c.y(), -c.x(), 0.0;
+  jacobian.rightCols<3>() = -Hat(centre_camera).cast<double>();
   const Eigen::Vector3d residual = (centre_camera - prior->camera_T_model * centre_model).cast<double>();
   const double weight = prior->weight;
   normals.h.noalias() += weight * jacobian.transpose() * jacobian;

@@ -211,15 +211,26 @@ TEST(TrackerTest, TheTurnIsAmbiguousOnlyWhileTheHandleIsHidden) {
   }
 }
 
+// The mug still on the static scene's table, seen with the full sensor model; Frame draws
+// it at any pose.
+struct MugOnTheTable {
+  Mesh mug = MakeMug();
+  StaticScene scene = MakeStaticScene(mug, StaticSceneParams{});
+  FrameSimulator simulator{CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{}};
+
+  RgbdFrame Frame(const Pose& camera_T_model, int index, double timestamp_s) {
+    return simulator.Simulate({SceneObject{&mug, camera_T_model, Rgb8{}, 1}}, {scene.table}, index, timestamp_s);
+  }
+};
+
 // A pose farther from the last than the object can have moved (max_speed_m_per_s × the
 // time since, + slide_margin_m) is no track: the mug moved 15 mm is followed when 1/30 s
 // has passed, and lost when 1 ms has.
 TEST(TrackerTest, APoseFartherThanTheObjectCanHaveMovedIsLost) {
-  const Mesh mug = MakeMug();
-  const StaticScene scene = MakeStaticScene(mug, StaticSceneParams{});
+  MugOnTheTable table;
+  const StaticScene& scene = table.scene;
   Pose moved = scene.camera_T_model;
   moved.translation() += scene.camera_T_model.linear() * Eigen::Vector3f(0.015F, 0.0F, 0.0F);
-  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
   TrackerParams params;
   params.slide_margin_m = 0.005F;
   params.detect_interval_frames = 1000;  // no detection finds it again
@@ -227,12 +238,9 @@ TEST(TrackerTest, APoseFartherThanTheObjectCanHaveMovedIsLost) {
     SCOPED_TRACE("dt " + std::to_string(dt_s) + " s");
     ObjectTracker tracker(MugModel(), params, IcpParams{}, DetectParams{});
     tracker.Start(scene.camera_T_model, 0.0);
-    const TrackResult before =
-        tracker.Update(simulator.Simulate({SceneObject{&mug, scene.camera_T_model, Rgb8{}, 1}}, {scene.table}, 0, 0.0),
-                       std::nullopt);
+    const TrackResult before = tracker.Update(table.Frame(scene.camera_T_model, 0, 0.0), std::nullopt);
     ASSERT_TRUE(before.valid);
-    const TrackResult after =
-        tracker.Update(simulator.Simulate({SceneObject{&mug, moved, Rgb8{}, 1}}, {scene.table}, 1, dt_s), std::nullopt);
+    const TrackResult after = tracker.Update(table.Frame(moved, 1, dt_s), std::nullopt);
     const bool allowed = 0.015 <= params.max_speed_m_per_s * dt_s + params.slide_margin_m;
     EXPECT_EQ(after.valid, allowed);
     EXPECT_EQ(tracker.state(), allowed ? TrackState::kTracking : TrackState::kLost);
@@ -247,9 +255,8 @@ TEST(TrackerTest, APoseFartherThanTheObjectCanHaveMovedIsLost) {
 // (as ICP jumps into the support), is lost when max_acceleration_m_per_s2 allows 13 mm off
 // the prediction and followed when it allows 57 mm.
 TEST(TrackerTest, APoseFartherFromThePredictionThanTheObjectCanAccelerateIsLost) {
-  const Mesh mug = MakeMug();
-  const StaticScene scene = MakeStaticScene(mug, StaticSceneParams{});
-  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  MugOnTheTable table;
+  const StaticScene& scene = table.scene;
   const auto at = [&](float along_m, float aside_m) {
     Pose pose = scene.camera_T_model;
     pose.translation() += scene.camera_T_model.linear() * Eigen::Vector3f(along_m, aside_m, 0.0F);
@@ -267,16 +274,13 @@ TEST(TrackerTest, APoseFartherFromThePredictionThanTheObjectCanAccelerateIsLost)
     tracker.Start(at(0.0F, 0.0F), 0.0);
     for (int i = 1; i <= kSteadyFrames; ++i) {
       const Pose truth = at(0.004F * static_cast<float>(i), 0.0F);
-      const TrackResult steady = tracker.Update(
-          simulator.Simulate({SceneObject{&mug, truth, Rgb8{}, 1}}, {scene.table}, i, i * kDtS), std::nullopt);
+      const TrackResult steady = tracker.Update(table.Frame(truth, i, i * kDtS), std::nullopt);
       ASSERT_TRUE(steady.valid) << "frame " << i;
       ASSERT_LT(CentreErrorM(MugModel(), steady.camera_T_model, truth), 0.003F) << "frame " << i;
     }
     const int jump_frame = kSteadyFrames + 1;
     const Pose jumped = at(0.004F * static_cast<float>(jump_frame), 0.015F);
-    const TrackResult after = tracker.Update(
-        simulator.Simulate({SceneObject{&mug, jumped, Rgb8{}, 1}}, {scene.table}, jump_frame, jump_frame * kDtS),
-        std::nullopt);
+    const TrackResult after = tracker.Update(table.Frame(jumped, jump_frame, jump_frame * kDtS), std::nullopt);
     const bool allowed = 0.015 <= 0.5 * max_acceleration_m_per_s2 * kDtS * kDtS + params.prediction_margin_m;
     EXPECT_EQ(after.valid, allowed);
     EXPECT_EQ(tracker.state(), allowed ? TrackState::kTracking : TrackState::kLost);
@@ -290,9 +294,8 @@ TEST(TrackerTest, APoseFartherFromThePredictionThanTheObjectCanAccelerateIsLost)
 // next frame, without the detector (retrack_lost); without the retry it stays lost until a
 // detection.
 TEST(TrackerTest, ALostObjectIsTrackedAgainFromItsLastPose) {
-  const Mesh mug = MakeMug();
-  const StaticScene scene = MakeStaticScene(mug, StaticSceneParams{});
-  FrameSimulator simulator(CameraIntrinsics::KinectV1(), RenderParams{}, KinectSensorParams{});
+  MugOnTheTable table;
+  const StaticScene& scene = table.scene;
   for (const bool retrack : {true, false}) {
     SCOPED_TRACE(retrack ? "retrack" : "no retrack");
     TrackerParams params;
@@ -300,7 +303,7 @@ TEST(TrackerTest, ALostObjectIsTrackedAgainFromItsLastPose) {
     params.detect_interval_frames = 1000;  // no detection finds it again
     ObjectTracker tracker(MugModel(), params, IcpParams{}, DetectParams{});
     tracker.Start(scene.camera_T_model, 0.0);
-    RgbdFrame frame = simulator.Simulate({SceneObject{&mug, scene.camera_T_model, Rgb8{}, 1}}, {scene.table}, 0, 0.0);
+    RgbdFrame frame = table.Frame(scene.camera_T_model, 0, 0.0);
     ASSERT_TRUE(tracker.Update(frame, std::nullopt).valid);
     RgbdFrame blank = frame;
     std::fill(blank.depth.pixels.begin(), blank.depth.pixels.end(), std::uint16_t{0});
