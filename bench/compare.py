@@ -22,9 +22,9 @@ import sys
 PAIRS = {
     "BM_UnprojectNoNormals": ["BM_PeerOpenCvDepthTo3d"],
     "BM_Unproject": ["BM_PeerOpenCvDepthTo3dAndNormals"],
-    # touchtrack_peer_bench (-DTOUCHTRACK_PEERS=ON), times per-scene medians: run it with
-    # --benchmark_repetitions=2 or more (this script reads median aggregates); a single run
-    # prints the same ratio as each peer's time_ratio counter.
+    # touchtrack_peer_bench (-DTOUCHTRACK_PEERS=ON), times per-scene medians (this script
+    # reads a benchmark's median aggregate with --benchmark_repetitions, else its single run;
+    # each peer's time_ratio counter prints the same ratio).
     **{f"BM_PeerDetectOurs_{o}/iterations:1/manual_time": [f"BM_PeerDetect{p}_{o}/iterations:1/manual_time"
                                                            for p in ("Ppf", "Open3dFpfh", "PclObjRec")]
        for o in ("Mug", "Duck")},
@@ -36,10 +36,16 @@ def run(binary: str, flags: list[str]) -> dict[str, tuple[float, float]]:
     command = ["taskset", "-c", "1", binary, "--benchmark_format=json", *flags]
     report = json.loads(subprocess.run(command, check=True, capture_output=True, text=True).stdout)
     medians = {}
+    runs: dict[str, list[tuple[float, float]]] = {}  # without repetitions, each run's own time
     for entry in report["benchmarks"]:
+        name = entry["run_name"].removesuffix("/repeats:" + str(entry.get("repetitions", "")))
         if entry.get("aggregate_name") == "median":
-            name = entry["run_name"].removesuffix("/repeats:" + str(entry.get("repetitions", "")))
             medians[name] = (entry["real_time"], entry["cpu_time"])
+        elif entry.get("run_type", "iteration") == "iteration":
+            runs.setdefault(name, []).append((entry["real_time"], entry["cpu_time"]))
+    for name, times in runs.items():
+        if name not in medians:
+            medians[name] = (statistics.median(t[0] for t in times), statistics.median(t[1] for t in times))
     return medians
 
 

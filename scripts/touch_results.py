@@ -235,7 +235,8 @@ def main() -> int:
         "height, drawn between `hover_height_min_m` and `hover_height_max_m` (5–30 mm). A finger hovering about "
         "6 mm above the mug at 1 m is two of the Kinect's depth steps there (about 3 mm each) from the surface, "
         "so with the sensor's noise single frames of it read as close as a touch; a touch starts only after "
-        "`touch.min_down_frames` (3) consecutive frames within `touch.enter_gap_m` (4 mm), which that noise "
+        "`touch.min_down_frames` (3) consecutive frames within `touch.enter_gap_m` (4 mm), or within "
+        "`touch.enter_max_gap_m` (5 mm) with a mean within `touch.enter_mean_gap_m` (3 mm), which that noise "
         "rarely lasts.",
         "",
         "| participant | hover height, mm | hover frames | false touches |",

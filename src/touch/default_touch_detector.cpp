@@ -27,6 +27,12 @@ enum PixelKind : std::uint8_t {
 
 DefaultTouchDetector::DefaultTouchDetector(const TouchParams& params) : params_(params) {
   CheckParamRanges(params_);
+  if (params_.enter_max_gap_m < params_.enter_gap_m) {
+    std::ostringstream message;
+    message << "touch.enter_max_gap_m: " << params_.enter_max_gap_m << " is below enter_gap_m " << params_.enter_gap_m
+            << "; expected max >= enter";
+    throw Error(message.str());
+  }
   if (params_.leave_gap_m < params_.enter_gap_m) {
     std::ostringstream message;
     message << "touch.leave_gap_m: " << params_.leave_gap_m << " is below enter_gap_m " << params_.enter_gap_m
@@ -42,6 +48,7 @@ void DefaultTouchDetector::Reset() {
   missing_count_ = 0;
   smoothed_contact_model_m_.reset();
   down_contacts_model_m_.clear();
+  down_gaps_m_.clear();
   radius_history_.clear();
 }
 
@@ -499,10 +506,25 @@ std::optional<Eigen::Vector3f> DefaultTouchDetector::SettledContact() const {
   return std::nullopt;
 }
 
+// Whether the pending touch's last min_down_frames gaps (each within enter_max_gap_m) make
+// a touch: each within enter_gap_m, or their mean within enter_mean_gap_m (one noisy frame
+// over enter_gap_m among clear contacts then does not start the count again).
+bool DefaultTouchDetector::DownConfirmed() const {
+  const auto n = static_cast<std::size_t>(params_.min_down_frames);
+  if (down_gaps_m_.size() < n) return false;
+  const auto first = down_gaps_m_.end() - static_cast<std::ptrdiff_t>(n);
+  if (std::all_of(first, down_gaps_m_.end(), [&](float gap_m) { return gap_m <= params_.enter_gap_m; })) return true;
+  float sum_m = 0.0F;
+  for (auto it = first; it != down_gaps_m_.end(); ++it) sum_m += *it;
+  return sum_m <= params_.enter_mean_gap_m * static_cast<float>(n);
+}
+
 void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult& result) {
   const float limit = touching_ ? params_.leave_gap_m : params_.enter_gap_m;
   result.contact = result.finger_found && result.gap_m <= limit;
-  if (result.contact && result.contact_model_m) {
+  // A frame of a touch about to start: near enough to count toward it.
+  const bool pending = !touching_ && result.finger_found && result.gap_m <= params_.enter_max_gap_m;
+  if ((result.contact || pending) && result.contact_model_m) {
     const Eigen::Vector3f contact = *result.contact_model_m;
     smoothed_contact_model_m_ = smoothed_contact_model_m_ && (touching_ || down_count_ > 0)
                                     ? params_.contact_smoothing * *smoothed_contact_model_m_ +
@@ -510,13 +532,16 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
                                     : contact;
   }
   if (!touching_) {
-    down_count_ = result.contact ? down_count_ + 1 : 0;
-    if (!result.contact) {
+    if (!pending) {
+      down_count_ = 0;
+      down_gaps_m_.clear();
       down_contacts_model_m_.clear();
-    } else if (result.contact_model_m) {
-      down_contacts_model_m_.push_back(*result.contact_model_m);
+    } else {
+      ++down_count_;
+      down_gaps_m_.push_back(result.gap_m);
+      if (result.contact_model_m) down_contacts_model_m_.push_back(*result.contact_model_m);
     }
-    if (down_count_ >= params_.min_down_frames) {
+    if (down_count_ >= params_.min_down_frames && DownConfirmed()) {
       const std::optional<Eigen::Vector3f> settled = SettledContact();
       if (settled || down_contacts_model_m_.empty()) {
         touching_ = true;
@@ -524,6 +549,7 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
         missing_count_ = 0;
         if (settled) smoothed_contact_model_m_ = settled;
         down_contacts_model_m_.clear();
+        down_gaps_m_.clear();
       }
     }
   } else if (result.contact) {
@@ -534,7 +560,7 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
   } else if (++up_count_ >= params_.min_up_frames) {
     touching_ = false;
   }
-  if (!touching_ && !result.contact) down_count_ = 0;
+  if (!touching_ && !pending) down_count_ = 0;
   result.touching = touching_;
   // While a touch is under way (or about to be), the contact is the smoothed one.
   if ((touching_ || down_count_ > 0) && smoothed_contact_model_m_) result.contact_model_m = smoothed_contact_model_m_;

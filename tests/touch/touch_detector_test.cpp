@@ -390,6 +390,46 @@ TEST(TouchDetectorTest, DefaultStartsATouchWhereItsContactSettledNotAtAnOutlier)
   EXPECT_LT((unsettled - a_model).norm(), 0.005F) << unsettled.transpose();
 }
 
+// The sensor's noise puts one frame of a touch a millimetre over enter_gap_m now and then: it
+// does not start the count again when the frames' mean gap is clearly a contact, and a finger
+// hovering at that height all along is no touch.
+TEST(TouchDetectorTest, OneNoisyFrameAmongContactsDoesNotDelayTheTouch) {
+  const FingerOnTheMug scene;
+  const RgbdFrame touching = IdealFrame(scene.Objects());
+  // The fingertip 6 mm nearer the camera than the surface it touched: a gap over enter_gap_m
+  // and within enter_max_gap_m (asserted below).
+  const Eigen::Vector3f near_camera = scene.target_camera * (1.0F - 0.006F / scene.target_camera.norm());
+  const RgbdFrame near = IdealFrame({scene.mug_object, HandTouching(scene.hand, near_camera)});
+
+  // The index of the first touching frame of `sequence` (−1: none), and every frame's gap.
+  const auto first_touching = [&](const std::vector<const RgbdFrame*>& sequence, const TouchParams& params,
+                                  std::vector<float>& gaps_m) {
+    const auto detector = MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{});
+    int first = -1;
+    gaps_m.clear();
+    for (std::size_t i = 0; i < sequence.size(); ++i) {
+      const TouchResult result = detector->Update(scene.Input(*sequence[i]));
+      EXPECT_TRUE(result.finger_found) << "frame " << i;
+      gaps_m.push_back(result.gap_m);
+      if (result.touching && first < 0) first = static_cast<int>(i);
+    }
+    return first;
+  };
+  const TouchParams defaults;
+  const std::vector<const RgbdFrame*> noisy = {&touching, &near, &touching, &touching, &touching, &touching};
+  std::vector<float> gaps_m;
+  EXPECT_EQ(first_touching(noisy, defaults, gaps_m), 2);
+  ASSERT_GT(gaps_m[1], defaults.enter_gap_m) << "the near frame is no contact by itself; the touching one: " << gaps_m[0];
+  ASSERT_LE(gaps_m[1], defaults.enter_max_gap_m);
+  EXPECT_LE(gaps_m[0], 0.002F);
+  // Each frame within enter_gap_m (the mean not counted): three contacts after the near one.
+  TouchParams strict = defaults;
+  strict.enter_max_gap_m = strict.enter_gap_m;
+  EXPECT_EQ(first_touching(noisy, strict, gaps_m), 4);
+  // Hovering at that height: the mean is no contact.
+  EXPECT_EQ(first_touching({&near, &near, &near, &near, &near, &near}, defaults, gaps_m), -1);
+}
+
 RgbdFrame EmptyScene() {
   RgbdFrame frame;
   frame.intrinsics = CameraIntrinsics::KinectV1();
@@ -448,6 +488,10 @@ TEST(TouchDetectorTest, BadParametersThrowNamingTheField) {
   params.leave_gap_m = 0.001F;
   params.enter_gap_m = 0.003F;
   EXPECT_NE(ErrorMessage([&] { (void)MakeTouchDetector(TouchKind::kDefault, params, {}); }).find("touch.leave_gap_m"),
+            std::string::npos);
+  params = TouchParams{};
+  params.enter_max_gap_m = 0.002F;
+  EXPECT_NE(ErrorMessage([&] { (void)MakeTouchDetector(TouchKind::kDefault, params, {}); }).find("touch.enter_max_gap_m"),
             std::string::npos);
   params = TouchParams{};
   params.min_down_frames = 0;

@@ -14,7 +14,7 @@ namespace touchtrack {
 
 class DefaultTouchDetector final : public TouchDetector {
  public:
-  // Throws Error for a parameter out of range or leave_gap_m < enter_gap_m.
+  // Throws Error for a parameter out of range, leave_gap_m < enter_gap_m or enter_max_gap_m < enter_gap_m.
   explicit DefaultTouchDetector(const TouchParams& params);
 
   [[nodiscard]] TouchResult Update(const TouchInput& input) override;
@@ -53,6 +53,7 @@ class DefaultTouchDetector final : public TouchDetector {
   void MeasureRadius(const std::vector<Eigen::Vector3f>& tip, const Eigen::Vector3f& centre, float radius);
   void MeasureFinger(TouchResult& result);
   [[nodiscard]] std::optional<Eigen::Vector3f> SettledContact() const;
+  [[nodiscard]] bool DownConfirmed() const;
   void ApplyHysteresis(const TouchInput& input, TouchResult& result);
 
   TouchParams params_;
@@ -82,6 +83,7 @@ class DefaultTouchDetector final : public TouchDetector {
   int missing_count_ = 0;
   std::optional<Eigen::Vector3f> smoothed_contact_model_m_;
   std::vector<Eigen::Vector3f> down_contacts_model_m_;  // raw contact points of the pending touch's frames (newest last)
+  std::vector<float> down_gaps_m_;                      // and their gaps
   std::vector<float> radius_history_;  // the finger's measured radii, this sequence
 };
 

@@ -74,6 +74,8 @@ struct TouchParams {
   float fingertip_reach_m = 0.03F;      // the finger's points this near the tip fit its cylinder and end
   float sphere_inlier_m = 0.0025F;      // the capsule fit's trimmed steps use the points this close to it
   float enter_gap_m = 0.004F;           // raw contact: the fitted sphere's gap to the surface at most this
+  float enter_mean_gap_m = 0.003F;      // or, over min_down_frames frames, the gap's mean at most this
+  float enter_max_gap_m = 0.005F;       //   and each frame's at most this
   float leave_gap_m = 0.007F;           // a touch ends once the gap exceeds this (hysteresis)
   int min_down_frames = 3;              // consecutive contact frames before touching (a hover's noise rarely lasts 3)
   float max_down_spread_m = 0.01F;      // ... and their contact points this close to their median (the contact settled)
@@ -116,9 +118,15 @@ struct TouchParams {
       "with fit_cylinder, the trimmed steps keep the points this close to the capsule: smaller ignores more noise, keeps fewer");
     v("enter_gap_m", enter_gap_m, ParamRange{-0.05, 0.1},
       "a frame is a contact when the fingertip's gap to the surface is at most this: larger reports hovers");
+    v("enter_mean_gap_m", enter_mean_gap_m, ParamRange{-0.05, 0.1},
+      "a touch also starts after min_down_frames frames each within enter_max_gap_m whose mean gap is at most this: "
+      "one frame of the sensor's noise over enter_gap_m among clear contacts does not start the count again");
+    v("enter_max_gap_m", enter_max_gap_m, ParamRange{-0.05, 0.1},
+      "the largest gap a frame of a touch about to start may have (≥ enter_gap_m; equal: every frame within enter_gap_m)");
     v("leave_gap_m", leave_gap_m, ParamRange{-0.05, 0.1},
       "a touch continues while the gap is at most this (≥ enter_gap_m): larger holds through noise");
-    v("min_down_frames", min_down_frames, ParamRange{1, 1000}, "consecutive contact frames before a touch starts: more is later");
+    v("min_down_frames", min_down_frames, ParamRange{1, 1000},
+      "consecutive contact frames before a touch starts (see enter_mean_gap_m): more is later");
     v("max_down_spread_m", max_down_spread_m, ParamRange{0.0, 1.0},
       "a touch starts once the contact points of those frames are this close to their median (one frame's outlier or a "
       "finger still sliding over the rim waits; after 3 × min_down_frames it starts anyway), and its zone is that median's");
@@ -207,7 +215,7 @@ class TouchDetector {
   virtual void Reset() = 0;  // forget the hysteresis state (a new sequence)
 };
 
-// Throws Error when a parameter is out of its range or leave_gap_m < enter_gap_m.
+// Throws Error when a parameter is out of its range, leave_gap_m < enter_gap_m or enter_max_gap_m < enter_gap_m.
 [[nodiscard]] std::unique_ptr<TouchDetector> MakeTouchDetector(TouchKind kind, const TouchParams& params,
                                                                const ThesisTouchParams& thesis);
 
