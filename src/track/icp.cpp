@@ -99,7 +99,8 @@ Normals6 Linearise(const IcpTemplate& model, const IcpScene& scene, const Pose& 
     if (p.z() <= 0.0F) continue;
     const Eigen::Vector3f normal = rotation * (*model.normals_model)[i];
     // Facing the camera: the normal against the ray from the camera to the point.
-    if (-normal.dot(p) < params.min_normal_dot * p.norm()) continue;
+    const float facing = -normal.dot(p);
+    if (facing < params.min_normal_dot * p.norm()) continue;
     const float u = k.fx_px * p.x() / p.z() + k.cx_px;
     const float v = k.fy_px * p.y() / p.z() + k.cy_px;
     const int ui = static_cast<int>(std::lround(u));
@@ -113,7 +114,7 @@ Normals6 Linearise(const IcpTemplate& model, const IcpScene& scene, const Pose& 
       continue;
     }
     // (Its spread depth would pull a surface seen edge-on, a mug's rim, out to it.)
-    if (params.edge_reach_px > 0 &&
+    if (params.edge_reach_px > 0 && facing < params.edge_max_normal_dot * p.norm() &&
         NearForegroundEdge(*scene.depth, scene.depth_unit_m, ui, vi, z, params.edge_reach_px, params.edge_min_jump_m)) {
       --out.n_candidates;
       continue;

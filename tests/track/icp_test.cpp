@@ -167,6 +167,36 @@ TEST(IcpTest, TheCentrePriorHoldsADirectionTheDepthCannotSee) {
   EXPECT_NEAR(offset_mm(pulled, axis), 0.0F, 0.3F);
 }
 
+// A mug's handle seen from its side is a strip a few pixels wide in front of a far background:
+// every pixel of it lies within edge_reach_px of a jump to farther depth. Seen face-on, its
+// points pair (the edge rule is for surfaces seen obliquely, a rim edge-on); with the rule for
+// every point (edge_max_normal_dot 1) nothing of it would.
+TEST(IcpTest, AThinStripFacingTheCameraPairsAtItsEdges) {
+  const CameraIntrinsics intrinsics = CameraIntrinsics::KinectV1();
+  DepthImage depth(intrinsics.width_px, intrinsics.height_px, 1500);  // the background, 1.5 m
+  std::vector<Eigen::Vector3f> points;
+  std::vector<Eigen::Vector3f> normals;
+  for (int y = 200; y < 280; ++y) {
+    for (int x = 318; x < 322; ++x) {  // 4 pixels wide, 0.9 m away
+      depth.at(x, y) = 900;
+      points.push_back(intrinsics.Unproject(static_cast<float>(x), static_cast<float>(y), 0.9F));
+      normals.push_back(-Eigen::Vector3f::UnitZ());
+    }
+  }
+  const IcpTemplate model{&points, &normals, nullptr};
+  const IcpScene scene{&depth, 0.001F, intrinsics};
+  const IcpParams defaults;
+  ASSERT_GE(defaults.edge_reach_px, 2);
+  const IcpResult faced = RunIcp(model, scene, Pose::Identity(), defaults);
+  EXPECT_EQ(faced.n_correspondences, static_cast<int>(points.size()));
+  EXPECT_TRUE(faced.converged);
+  IcpParams every_point = defaults;
+  every_point.edge_max_normal_dot = 1.0F;
+  const IcpResult excluded = RunIcp(model, scene, Pose::Identity(), every_point);
+  EXPECT_EQ(excluded.n_correspondences, 0);
+  EXPECT_FALSE(excluded.converged);
+}
+
 TEST(IcpTest, MissingInputIsAnErrorAndAnEmptySceneDoesNotConverge) {
   const Mesh duck = MakeDuck();
   const DepthImage empty(640, 480);

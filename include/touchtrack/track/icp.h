@@ -40,6 +40,7 @@ struct IcpParams {
   int search_radius_px = 0;            // 0: the projected pixel only; r: the nearest depth within ±r px
   int edge_reach_px = 3;               // a measured pixel this close to a jump to farther depth is no pair (0: any is)
   float edge_min_jump_m = 0.03F;       //   a jump by at least this
+  float edge_max_normal_dot = 0.7F;    //   for a template point seen more obliquely than this (cos; 1: every one)
 
   template <class Visitor>
   void VisitFields(Visitor& v) {
@@ -69,6 +70,10 @@ struct IcpParams {
       "by a pixel or two, blurred further by its lateral noise), and that spread pulled a surface seen edge-on, a "
       "mug's rim, up by 2 mm (0: every pixel pairs)");
     v("edge_min_jump_m", edge_min_jump_m, ParamRange{0.0, 1.0}, "the depth jump of that edge");
+    v("edge_max_normal_dot", edge_max_normal_dot, ParamRange{0.0, 1.0},
+      "that rule holds for template points whose normal's cosine to the ray is below this (seen obliquely, as a rim "
+      "edge-on); points facing the camera pair at an edge as well: a mug's handle, a few pixels wide, is all edge, and "
+      "without its pairs a finger beside it turned the mug by 50 degrees (1: the rule for every point)");
     v("search_radius_px", search_radius_px, ParamRange{0, 5}, "look for the nearest depth within ± this many pixels");
   }
 };
