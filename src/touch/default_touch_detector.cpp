@@ -43,7 +43,6 @@ DefaultTouchDetector::DefaultTouchDetector(const TouchParams& params) : params_(
 
 void DefaultTouchDetector::Reset() {
   touching_ = false;
-  down_count_ = 0;
   up_count_ = 0;
   missing_count_ = 0;
   smoothed_contact_model_m_.reset();
@@ -502,7 +501,7 @@ std::optional<Eigen::Vector3f> DefaultTouchDetector::SettledContact() const {
   }
   const bool settled = std::all_of(down_contacts_model_m_.end() - static_cast<std::ptrdiff_t>(n), down_contacts_model_m_.end(),
                                    [&](const Eigen::Vector3f& p) { return (p - median).norm() <= params_.max_down_spread_m; });
-  if (settled || down_count_ >= 3 * params_.min_down_frames) return median;
+  if (settled || down_gaps_m_.size() >= 3 * n) return median;
   return std::nullopt;
 }
 
@@ -511,7 +510,7 @@ std::optional<Eigen::Vector3f> DefaultTouchDetector::SettledContact() const {
 // over enter_gap_m among clear contacts then does not start the count again).
 bool DefaultTouchDetector::DownConfirmed() const {
   const auto n = static_cast<std::size_t>(params_.min_down_frames);
-  if (down_gaps_m_.size() < n) return false;
+  if (down_gaps_m_.size() < n) return false;  // not yet min_down_frames of them
   const auto first = down_gaps_m_.end() - static_cast<std::ptrdiff_t>(n);
   if (std::all_of(first, down_gaps_m_.end(), [&](float gap_m) { return gap_m <= params_.enter_gap_m; })) return true;
   float sum_m = 0.0F;
@@ -526,22 +525,20 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
   const bool pending = !touching_ && result.finger_found && result.gap_m <= params_.enter_max_gap_m;
   if ((result.contact || pending) && result.contact_model_m) {
     const Eigen::Vector3f contact = *result.contact_model_m;
-    smoothed_contact_model_m_ = smoothed_contact_model_m_ && (touching_ || down_count_ > 0)
+    smoothed_contact_model_m_ = smoothed_contact_model_m_ && (touching_ || !down_gaps_m_.empty())
                                     ? params_.contact_smoothing * *smoothed_contact_model_m_ +
                                           (1.0F - params_.contact_smoothing) * contact
                                     : contact;
   }
   if (!touching_) {
     if (!pending) {
-      down_count_ = 0;
       down_gaps_m_.clear();
       down_contacts_model_m_.clear();
     } else {
-      ++down_count_;
       down_gaps_m_.push_back(result.gap_m);
       if (result.contact_model_m) down_contacts_model_m_.push_back(*result.contact_model_m);
     }
-    if (down_count_ >= params_.min_down_frames && DownConfirmed()) {
+    if (DownConfirmed()) {
       const std::optional<Eigen::Vector3f> settled = SettledContact();
       if (settled || down_contacts_model_m_.empty()) {
         touching_ = true;
@@ -560,11 +557,11 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
   } else if (++up_count_ >= params_.min_up_frames) {
     touching_ = false;
   }
-  if (!touching_ && !pending) down_count_ = 0;
   result.touching = touching_;
   // While a touch is under way (or about to be), the contact is the smoothed one.
-  if ((touching_ || down_count_ > 0) && smoothed_contact_model_m_) result.contact_model_m = smoothed_contact_model_m_;
-  if (!touching_ && down_count_ == 0 && !result.contact) smoothed_contact_model_m_.reset();
+  const bool down_pending = !touching_ && !down_gaps_m_.empty();
+  if ((touching_ || down_pending) && smoothed_contact_model_m_) result.contact_model_m = smoothed_contact_model_m_;
+  if (!touching_ && !down_pending && !result.contact) smoothed_contact_model_m_.reset();
   if (result.contact_model_m && input.zones != nullptr) result.zone_id = input.zones->ZoneIdAt(*result.contact_model_m);
 }
 

@@ -78,12 +78,11 @@ class DefaultTouchDetector final : public TouchDetector {
   float model_z_max_m_ = 0.0F;
   // Hysteresis state.
   bool touching_ = false;
-  int down_count_ = 0;
   int up_count_ = 0;
   int missing_count_ = 0;
   std::optional<Eigen::Vector3f> smoothed_contact_model_m_;
   std::vector<Eigen::Vector3f> down_contacts_model_m_;  // raw contact points of the pending touch's frames (newest last)
-  std::vector<float> down_gaps_m_;                      // and their gaps
+  std::vector<float> down_gaps_m_;                      // the gaps of its frames, one per frame (newest last)
   std::vector<float> radius_history_;  // the finger's measured radii, this sequence
 };
 
