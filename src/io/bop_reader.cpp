@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "io/bop_pose.h"
 #include "io/image_codec.h"
 #include "io/sequence_readers.h"
 #include "touchtrack/core/error.h"
@@ -166,7 +167,9 @@ class BopSceneReader final : public SequenceReader {
     for (const BopFrameEntry& entry : frames_) info_.frame_ids.push_back(entry.im_id);
     WarnOfGaps(camera_file, info_.frame_ids);
 
-    // Every listed depth image exists; the first one's header gives the size.
+    // Every listed depth image exists; the first one's header gives the size. A scene of
+    // ground truth only (`touchtrack simulate --truth-only`) has none: say that, not which one.
+    RequireSomeDepthImage(camera_file);
     for (const BopFrameEntry& entry : frames_) {
       const std::filesystem::path depth = DepthPath(entry.im_id);
       std::error_code error;
@@ -242,6 +245,18 @@ class BopSceneReader final : public SequenceReader {
     return info_.path / "rgb" / ImageName(im_id, jpg ? "jpg" : "png");
   }
 
+  // Throws unless depth/ holds at least one listed frame's image.
+  void RequireSomeDepthImage(const std::filesystem::path& camera_file) const {
+    std::error_code error;
+    for (const BopFrameEntry& entry : frames_) {
+      if (std::filesystem::is_regular_file(DepthPath(entry.im_id), error)) return;
+    }
+    throw FileError(info_.path / "depth",
+                    "has none of the " + std::to_string(frames_.size()) + " depth images " + camera_file.filename().string() +
+                        " lists (a scene of ground truth only, as `touchtrack simulate --truth-only` writes?); expected "
+                        "depth/NNNNNN.png for every im_id");
+  }
+
   // Position of im_id, or nullopt.
   [[nodiscard]] std::optional<std::size_t> PositionOf(std::int64_t im_id) const {
     const auto it = std::lower_bound(frames_.begin(), frames_.end(), im_id,
@@ -301,13 +316,9 @@ class BopSceneReader final : public SequenceReader {
         if (!std::isfinite(t[0]) || !std::isfinite(t[1]) || !std::isfinite(t[2])) {
           throw FieldError(file, instance_field + ": cam_t_m2c", "expected finite numbers (mm)");
         }
-        std::array<float, 9> r_float{};
-        for (std::size_t j = 0; j < 9; ++j) r_float[j] = static_cast<float>(r[j]);
         GroundTruthPose pose;
         pose.obj_id = static_cast<int>(obj->get<std::int64_t>());
-        pose.camera_T_model = PoseFromRowMajor(
-            r_float.data(), Eigen::Vector3f(static_cast<float>(t[0] / 1000.0), static_cast<float>(t[1] / 1000.0),
-                                            static_cast<float>(t[2] / 1000.0)));
+        pose.camera_T_model = bop_pose::PoseOf(r, t);
         ground_truth_[*position].push_back(pose);
         obj_ids.push_back(pose.obj_id);
       }

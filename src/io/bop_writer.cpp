@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/bop_pose.h"
 #include "io/image_codec.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/sequence.h"
@@ -34,24 +35,8 @@ using OrderedJson = nlohmann::ordered_json;
 // Depth units closer than this (relative) are the same unit: no rescaling.
 constexpr double kSameUnitTolerance = 1e-6;
 
-// The double whose shortest decimal form is the float's shortest decimal form, so that
-// 476.053619F is written as 476.053619 (not 476.05361938476562) and reads back as the same float.
-double FloatForJson(float value) {
-  std::array<char, 32> text{};
-  const auto [end, ec] = std::to_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc{}) return static_cast<double>(value);
-  *end = '\0';
-  return std::strtod(text.data(), nullptr);
-}
-
-// Millimetres for JSON from a float in metres: the float's shortest decimal times 1000, at
-// 9 significant digits (what a float holds), so 0.0001F m is written as 0.1 (not
-// 0.099999994) and reads back (× 0.001, to float) as the same float.
-double MillimetresForJson(float metres) {
-  std::array<char, 40> text{};
-  std::snprintf(text.data(), text.size(), "%.9g", FloatForJson(metres) * 1000.0);
-  return std::strtod(text.data(), nullptr);
-}
+using json_numbers::FloatForJson;         // 476.053619F is written as 476.053619, not 476.05361938476562
+using json_numbers::MillimetresForJson;  // 0.0001F m is written as 0.1 (not 0.099999994) and reads back as 0.0001F
 
 std::string ImageName(std::int64_t im_id) {
   std::array<char, 32> name{};
@@ -224,6 +209,10 @@ BopSceneWriter::BopSceneWriter(std::filesystem::path folder, BopWriterOptions op
     throw FieldError(state_->folder, "n_encoder_threads",
                      std::to_string(options.n_encoder_threads) + " is out of range; expected 0 to 64");
   }
+  if (!options.write_images) {
+    CreateFolder(state_->folder);
+    return;
+  }
   CreateFolder(state_->folder / "depth");
   if (options.write_color) CreateFolder(state_->folder / "rgb");
   if (options.n_encoder_threads > 0) {
@@ -250,8 +239,14 @@ void BopSceneWriter::Write(const RgbdFrame& frame, const std::vector<GroundTruth
   if (s.frames.count(frame.frame_index) != 0) {
     throw FieldError(s.folder, field, "written twice; expected each frame_index (BOP im_id) once");
   }
-  if (frame.depth.empty()) throw FieldError(s.folder, field, "empty depth image; expected a depth image");
   if (const auto problem = frame.intrinsics.Problem()) throw FieldError(s.folder, field + ": intrinsics", *problem);
+  if (!s.options.write_images) {
+    s.frames.emplace(frame.frame_index, State::FrameRecord{frame.intrinsics, frame.timestamp_s, ground_truth});
+    s.any_ground_truth = s.any_ground_truth || !ground_truth.empty();
+    s.finished = false;
+    return;
+  }
+  if (frame.depth.empty()) throw FieldError(s.folder, field, "empty depth image; expected a depth image");
   if (frame.intrinsics.width_px != frame.depth.width || frame.intrinsics.height_px != frame.depth.height) {
     throw FieldError(s.folder, field + ": intrinsics",
                      "are for a " + std::to_string(frame.intrinsics.width_px) + "x" +
@@ -350,14 +345,9 @@ void BopSceneWriter::Finish() {
     OrderedJson instances = OrderedJson::array();
     for (const GroundTruthPose& pose : record.ground_truth) {
       OrderedJson instance;
-      OrderedJson rotation = OrderedJson::array();
-      for (int row = 0; row < 3; ++row) {
-        for (int col = 0; col < 3; ++col) rotation.push_back(FloatForJson(pose.camera_T_model.linear()(row, col)));
-      }
-      OrderedJson translation_mm = OrderedJson::array();
-      for (int i = 0; i < 3; ++i) translation_mm.push_back(MillimetresForJson(pose.camera_T_model.translation()(i)));
-      instance["cam_R_m2c"] = std::move(rotation);
-      instance["cam_t_m2c"] = std::move(translation_mm);
+      const bop_pose::BopPoseNumbers numbers = bop_pose::NumbersOf(pose.camera_T_model);
+      instance["cam_R_m2c"] = numbers.cam_R_m2c;
+      instance["cam_t_m2c"] = numbers.cam_t_m2c_mm;
       instance["obj_id"] = pose.obj_id;
       instances.push_back(std::move(instance));
     }
@@ -371,5 +361,10 @@ void BopSceneWriter::Finish() {
 }
 
 std::size_t BopSceneWriter::n_written() const { return state_->frames.size(); }
+
+Pose BopStoredPose(const Pose& camera_T_model) {
+  const bop_pose::BopPoseNumbers numbers = bop_pose::NumbersOf(camera_T_model);
+  return bop_pose::PoseOf(numbers.cam_R_m2c, numbers.cam_t_m2c_mm);
+}
 
 }  // namespace touchtrack

@@ -146,6 +146,7 @@ std::string_view SequenceFormatName(SequenceFormat format) {
   switch (format) {
     case SequenceFormat::kBop: return "BOP";
     case SequenceFormat::kTum: return "TUM";
+    case SequenceFormat::kSimulated: return "simulated";
   }
   return "unknown";
 }

@@ -26,8 +26,9 @@
 
 namespace touchtrack {
 
-enum class SequenceFormat { kBop, kTum };
-[[nodiscard]] std::string_view SequenceFormatName(SequenceFormat format);  // "BOP", "TUM"
+// kSimulated: a scenario's scene simulated as it is read (sim/simulated_sequence.h), no files.
+enum class SequenceFormat { kBop, kTum, kSimulated };
+[[nodiscard]] std::string_view SequenceFormatName(SequenceFormat format);  // "BOP", "TUM", "simulated"
 
 // One object instance's true pose in a frame.
 struct GroundTruthPose {
@@ -130,13 +131,18 @@ class SequenceReader {
 };
 
 // Detects the format from the folder's contents and opens it; everything listed is
-// checked to exist (a listed frame without its depth image is an error naming the file).
+// checked to exist (a listed frame without its depth image is an error naming the file; a
+// BOP scene without any depth image, as `simulate --truth-only` writes, one naming depth/).
 // Throws Error naming the folder and what was expected when it is neither format.
 [[nodiscard]] std::unique_ptr<SequenceReader> OpenSequence(const std::filesystem::path& folder);
 
 struct BopWriterOptions {
   float depth_unit_m = 0.001F;  // stored as depth_scale = depth_unit_m × 1000 (mm per unit)
   bool write_color = true;      // rgb/NNNNNN.png when the frame has colour
+  // false: no images at all, only the JSON files (cameras, timestamps, ground truth): a scene
+  // to score against, fast, that no reader can play. Write() then takes frames without
+  // depth (their intrinsics, timestamp_s and frame_index are what is kept).
+  bool write_images = true;
   // 0: Write() encodes and writes the images itself. N > 0: N background threads do, and
   // Write() only copies the frame (into recycled buffers), waiting while
   // max_pending_frames are not yet written. PNG encoding (~20–40 ms a noisy frame) then
@@ -174,5 +180,10 @@ class BopSceneWriter {
   struct State;
   std::unique_ptr<State> state_;
 };
+
+// camera_T_model as a BOP scene stores it (scene_gt.json: floats at their shortest decimal,
+// millimetres) and OpenSequence reads it back (the nearest rotation): a sequence that is not
+// read from files gives this to give the same ground truth as its written scene.
+[[nodiscard]] Pose BopStoredPose(const Pose& camera_T_model);
 
 }  // namespace touchtrack
