@@ -38,11 +38,21 @@ ScenarioWriteResult WriteScenario(const Scenario& scenario, const std::filesyste
     const std::filesystem::path scene_folder = dataset_folder / "test" / scene_name;
     BopWriterOptions writer_options;
     writer_options.depth_unit_m = sensor.depth_unit_m;
-    writer_options.n_encoder_threads = options.n_encoder_threads;
+    writer_options.n_encoder_threads = options.write_images ? options.n_encoder_threads : 0;
+    writer_options.write_images = options.write_images;
     BopSceneWriter writer(scene_folder, writer_options);
     FrameSimulator simulator(CameraIntrinsics::KinectV1(), options.render, sensor);
     for (int index = 0; index < info.n_frames; ++index) {
       scenario.Frame(scene, index, state);
+      if (!options.write_images) {  // what the writer keeps of a frame: its camera, time and id
+        RgbdFrame metadata;
+        metadata.intrinsics = CameraIntrinsics::KinectV1();
+        metadata.depth_unit_m = sensor.depth_unit_m;
+        metadata.timestamp_s = state.timestamp_s;
+        metadata.frame_index = index;
+        writer.Write(metadata, state.truth);
+        continue;
+      }
       if (state.light_camera_m) simulator.set_light_camera_m(*state.light_camera_m);
       simulator.SimulateInto(state.objects, state.planes, index, state.timestamp_s, frame);
       writer.Write(frame, state.truth);

@@ -75,6 +75,10 @@ struct ScenarioWriteOptions {
   RenderParams render;
   KinectSensorParams sensor;
   int n_encoder_threads = 2;  // PNG encoding in the background (BopWriterOptions), 0: inline
+  // false: the ground truth and metadata only (models/, scene_camera.json, scene_gt.json,
+  // frames.json, the extras), nothing simulated, no images: a dataset to score a streamed
+  // run against (SimulatedSequence gives the frames), in a fraction of the time.
+  bool write_images = true;
   // Called after each frame is written (previews, progress); may be empty.
   std::function<void(std::size_t scene, int frame_index, const RgbdFrame& frame)> on_frame;
 };
@@ -82,11 +86,12 @@ struct ScenarioWriteOptions {
 struct ScenarioWriteResult {
   std::size_t n_scenes = 0;
   std::size_t n_frames = 0;
-  double seconds = 0.0;  // simulating and writing
+  double seconds = 0.0;  // simulating and writing (or, without images, writing the ground truth)
 };
 
 // Writes the scenario as a BOP dataset: dataset/models/ and dataset/test/NNNNNN/ per scene
-// (depth, rgb, scene_camera.json, scene_gt.json, frames.json), then the extras.
+// (depth, rgb, scene_camera.json, scene_gt.json, frames.json), then the extras. on_frame is
+// not called without images.
 ScenarioWriteResult WriteScenario(const Scenario& scenario, const std::filesystem::path& dataset_folder,
                                   const ScenarioWriteOptions& options);
 
