@@ -4,30 +4,68 @@
 #include <filesystem>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "touchtrack/core/error.h"
+#include "touchtrack/sim/simulated_sequence.h"
 #include "touchtrack/sim/simulated_source.h"
 
 namespace touchtrack::app {
 namespace {
 constexpr std::string_view kSimScheme = "sim://";
+
+const ScenarioEntry& SimulatedScenarioEntry(std::string_view uri, std::string_view flag) {
+  return FindScenario(uri.substr(kSimScheme.size()), std::string(flag) + " sim://");
+}
+
+// The position in scenario.scenes() of the scene numbered `scene_id`.
+std::size_t ScenePosition(const Scenario& scenario, int scene_id, std::string_view uri) {
+  const std::vector<ScenarioScene>& scenes = scenario.scenes();
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    if (scenes[i].scene_id == scene_id) return i;
+  }
+  throw Error("--sim-scene: " + std::to_string(scene_id) + " is not a scene of " + std::string(uri) + "; expected " +
+              (scenes.size() == 1 ? std::to_string(scenes.front().scene_id)
+                                  : std::to_string(scenes.front().scene_id) + " to " + std::to_string(scenes.back().scene_id)) +
+              " (its scenes with these --sim-set settings)");
+}
+
 }  // namespace
 
-bool IsLiveSourceUri(std::string_view uri) { return uri.starts_with(kSimScheme) || IsLiveCameraUri(uri); }
+bool IsSimulatedUri(std::string_view uri) { return uri.starts_with(kSimScheme); }
+
+bool IsLiveSourceUri(std::string_view uri) { return IsSimulatedUri(uri) || IsLiveCameraUri(uri); }
+
+bool SimulatedScenarioTakesObjects(std::string_view uri, std::string_view flag) {
+  return SimulatedScenarioEntry(uri, flag).takes_objects;
+}
 
 std::unique_ptr<FrameSource> OpenLiveSource(const std::string& uri, const std::optional<std::string>& calibration,
-                                            const ScenarioOptions& scenario_options, std::string_view flag) {
-  if (uri.starts_with(kSimScheme)) {
-    const ScenarioEntry& entry = FindScenario(uri.substr(kSimScheme.size()), std::string(flag) + " sim://");
+                                            const ScenarioOptions& scenario_options, int sim_scene_id, std::string_view flag) {
+  if (IsSimulatedUri(uri)) {
+    const ScenarioEntry& entry = SimulatedScenarioEntry(uri, flag);
     RenderParams render;
     KinectSensorParams sensor;
     std::unique_ptr<Scenario> scenario = entry.build(scenario_options, render, sensor);
-    return std::make_unique<SimulatedSource>(std::move(scenario), 0, render, sensor, /*paced=*/true);
+    const std::size_t scene = ScenePosition(*scenario, sim_scene_id, uri);
+    return std::make_unique<SimulatedSource>(std::move(scenario), scene, render, sensor, /*paced=*/true);
   }
   if (IsLiveCameraUri(uri)) {
     return OpenLiveCamera(uri, calibration ? std::optional<std::filesystem::path>(*calibration) : std::nullopt);
   }
   throw Error(std::string(flag) + ": '" + uri + "' is not a live source; expected openni2://[DEVICE], freenect://[INDEX] or sim://SCENARIO");
+}
+
+std::unique_ptr<SequenceReader> OpenSimulatedSequence(const std::string& uri, const ScenarioOptions& scenario_options,
+                                                      int scene_id, std::string_view flag) {
+  if (!IsSimulatedUri(uri)) throw Error(std::string(flag) + ": '" + uri + "' is not a simulated scenario; expected sim://SCENARIO");
+  const ScenarioEntry& entry = SimulatedScenarioEntry(uri, flag);
+  // Built as `simulate` builds it (the same defaults, then --set), so that the frames are those it writes.
+  RenderParams render;
+  KinectSensorParams sensor;
+  std::unique_ptr<Scenario> scenario = entry.build(scenario_options, render, sensor);
+  const std::size_t scene = ScenePosition(*scenario, scene_id, uri);
+  return std::make_unique<SimulatedSequence>(std::move(scenario), scene, render, sensor);
 }
 
 struct LatestFrameSource::Shared {

@@ -53,7 +53,7 @@ std::string_view StressHelp(StressKind kind) {
 
 std::vector<ScenarioEntry> MakeScenarios() {
   std::vector<ScenarioEntry> scenarios = {
-      {"static", "one object still on a table",
+      {"static", "one object still on a table", true,
        [](const ScenarioOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
          StaticSceneParams params;
          SimSourceParams source;
@@ -62,14 +62,14 @@ std::vector<ScenarioEntry> MakeScenarios() {
          if (models.size() != 1) throw Error("simulate static: takes one --object, not " + std::to_string(models.size()));
          return WithSourceFaults(MakeStaticScenario(std::move(models.front()), params), source);
        }},
-      {"track-study", "the thesis' chapter 4: objects on a toy train around an oval track, motion-capture truth",
+      {"track-study", "the thesis' chapter 4: objects on a toy train around an oval track, motion-capture truth", true,
        [](const ScenarioOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
          TrackStudyParams params;
          SimSourceParams source;
          ApplyStageSettings(o.settings, "--set", params, render, sensor, source);
          return WithSourceFaults(std::make_unique<TrackStudyScenario>(LoadObjects(o.objects, {"mug", "duck"}), params), source);
        }},
-      {"touch-study", "the thesis' chapter 5: a mug with 1, 2, 4, 6 zones, 16 participants touching each zone 10 times",
+      {"touch-study", "the thesis' chapter 5: a mug with 1, 2, 4, 6 zones, 16 participants touching each zone 10 times", false,
        [](const ScenarioOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
          if (!o.objects.empty()) throw Error("simulate touch-study: uses the built-in mug (its zones are on it); no --object");
          TouchStudyParams params;
@@ -81,7 +81,7 @@ std::vector<ScenarioEntry> MakeScenarios() {
        }},
   };
   scenarios.push_back(
-      {"gestures", "an object turned in 15° steps and back, tilted, lifted and flipped on a script (issue 7)",
+      {"gestures", "an object turned in 15° steps and back, tilted, lifted and flipped on a script (issue 7)", true,
        [](const ScenarioOptions& o, RenderParams& render, KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
          GestureScriptParams params;
          SimSourceParams source;
@@ -91,7 +91,7 @@ std::vector<ScenarioEntry> MakeScenarios() {
          return WithSourceFaults(MakeGestureScriptScenario(std::move(models.front()), params), source);
        }});
   for (const StressKind kind : AllStressKinds()) {
-    scenarios.push_back({StressScenarioName(kind), StressHelp(kind),
+    scenarios.push_back({StressScenarioName(kind), StressHelp(kind), true,
                          [kind](const ScenarioOptions& o, RenderParams& render,
                                 KinectSensorParams& sensor) -> std::unique_ptr<Scenario> {
                            StressParams params;

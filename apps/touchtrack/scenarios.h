@@ -25,11 +25,13 @@ struct ScenarioOptions {
   std::vector<std::string> settings;
 };
 
-// One entry per scenario: its name, a line of help, and how to build it from the options
-// (its own parameter stage and the renderer's and sensor's take --set).
+// One entry per scenario: its name, a line of help, whether --object chooses its objects
+// (touch-study has its own mug), and how to build it from the options (its own parameter
+// stage and the renderer's and sensor's take --set).
 struct ScenarioEntry {
   std::string_view name;
   std::string_view help;
+  bool takes_objects = true;
   std::function<std::unique_ptr<Scenario>(const ScenarioOptions&, RenderParams&, KinectSensorParams&)> build;
 };
 

@@ -1,7 +1,8 @@
 // `touchtrack track --model M [--model M2 …] --input SRC [--plane …] [--zones Z …] [--out FILE]
 // [--tum FILE] [--bop-csv FILE] [--events FILE] [--osc HOST:PORT] [--actions MAP]`: follows the
-// objects through a recorded sequence (pipeline/pipeline.h): per frame and object the pose,
-// state and quality, and on objects given zones the touch and its events, as JSON lines;
+// objects through a recorded sequence, a simulated scene read as one (sim:// --sim-unpaced) or
+// a live source (pipeline/pipeline.h): per frame and object the pose, state and quality, and
+// on objects given zones the touch and its events, as JSON lines;
 // the gestures (with their actions) as JSON lines and OSC (output/event_output.h). Ctrl-C
 // stops it with every output complete up to the last frame.
 #include <unistd.h>
@@ -65,6 +66,8 @@ struct Options {
   bool no_wait = false;     // with --serve: search for the objects at once, not after Track
   std::optional<std::string> calibration;  // live cameras
   std::vector<std::string> sim_settings;   // sim:// scenario settings
+  std::optional<int> sim_scene;            // sim:// scene id (1, 2, …)
+  bool sim_unpaced = false;                // sim:// read as a recorded sequence
 };
 
 #ifndef TOUCHTRACK_WEB_DIR
@@ -181,6 +184,12 @@ bool ApplyViewerActions(const ViewerActions& actions, const std::vector<Pipeline
   return true;
 }
 
+// What a sim:// scenario is built from: its --sim-set, and the tracked models as its objects
+// when it takes objects (touch-study has its own mug, which --model tracks).
+ScenarioOptions SimScenarioOptions(const Options& o) {
+  return {SimulatedScenarioTakesObjects(o.input) ? o.models : std::vector<std::string>{}, o.sim_settings};
+}
+
 void Run(const Options& o) {
   PipelineParams params;
   PrepareParams prepare;
@@ -203,15 +212,26 @@ void Run(const Options& o) {
     throw Error("--init: '" + o.init + "' is not a start; expected detect (find the objects) or truth (the sequence's ground truth)");
   }
 
-  // A sequence on disk (read ahead by a FramePrefetcher) or a live source (its newest frame).
+  // A sequence on disk or simulated (read ahead by a FramePrefetcher), or a live source (its newest frame).
+  const bool simulated = IsSimulatedUri(o.input);
+  if (!simulated) {
+    for (const auto& [flag, given] : {std::pair{"--sim-scene", o.sim_scene.has_value()}, std::pair{"--sim-unpaced", o.sim_unpaced},
+                                      std::pair{"--sim-set", !o.sim_settings.empty()}}) {
+      if (given) throw Error(std::string(flag) + ": only for a simulated --input sim://SCENARIO, not '" + o.input + "'");
+    }
+  }
   std::unique_ptr<SequenceReader> reader;
   std::unique_ptr<LatestFrameSource> live;
-  if (IsLiveSourceUri(o.input)) {
-    if (o.init == "truth") throw Error("--init truth: a live source (" + o.input + ") has no ground truth; expected a sequence folder");
+  if (IsLiveSourceUri(o.input) && !o.sim_unpaced) {
+    const std::string expected = simulated ? "expected a sequence folder, or --sim-unpaced (the scene as a recorded sequence)"
+                                           : "expected a sequence folder";
+    if (o.init == "truth") throw Error("--init truth: a live source (" + o.input + ") has no ground truth; " + expected);
     if (params.tracker_kind == TrackerKind::kTruth) {
-      throw Error("--tracker truth: a live source (" + o.input + ") has no ground truth; expected a sequence folder");
+      throw Error("--tracker truth: a live source (" + o.input + ") has no ground truth; " + expected);
     }
-    live = std::make_unique<LatestFrameSource>(OpenLiveSource(o.input, o.calibration, ScenarioOptions{o.models, o.sim_settings}));
+    live = std::make_unique<LatestFrameSource>(OpenLiveSource(o.input, o.calibration, SimScenarioOptions(o), o.sim_scene.value_or(1)));
+  } else if (simulated) {
+    reader = OpenSimulatedSequence(o.input, SimScenarioOptions(o), o.sim_scene.value_or(1));
   } else {
     reader = OpenSequence(o.input);
   }
@@ -416,7 +436,7 @@ void AddTrackCommand(CLI::App& app) {
   track->add_option("--model", o->models, "mug, duck or a model file; repeat for several objects (ids 1, 2, …)")->required();
   track->add_option("--input", o->input,
                     "a BOP scene folder, a TUM sequence folder, or a live source: openni2://[DEVICE], freenect://[INDEX], "
-                    "sim://SCENARIO (a simulated camera of --model's objects)")
+                    "sim://SCENARIO (a simulated camera of --model's objects; with --sim-unpaced a recorded sequence)")
       ->required();
   track->add_option("--serve", o->serve,
                     "serve the web viewer on [HOST:]PORT (default host 127.0.0.1; port 0: any free one, printed): the scene, "
@@ -424,6 +444,11 @@ void AddTrackCommand(CLI::App& app) {
   track->add_flag("--no-wait", o->no_wait, "with --serve: search for the objects at once instead of waiting for Track");
   track->add_option("--calibration", o->calibration, "live cameras: a camera.json (fx, fy, cx, cy, width, height) replacing the device's intrinsics");
   track->add_option("--sim-set", o->sim_settings, "sim:// only: stage.name=value of the scenario, sim.render or sim.kinect");
+  track->add_option("--sim-scene", o->sim_scene,
+                    "sim:// only: the scene to play, by its number (test/NNNNNN of touchtrack simulate with the same --set; default 1)");
+  track->add_flag("--sim-unpaced", o->sim_unpaced,
+                  "sim:// only: read the scene as a recorded sequence instead of a live camera: every frame in order, as fast "
+                  "as it is tracked, none dropped, with ground truth (--tracker truth, --init truth); the frames simulate writes");
   track->add_option("--plane", o->plane, "the ground plane: auto (fitted), none, or three pixels of the first frame x1,y1,x2,y2,x3,y3")
       ->default_str("auto");
   track->add_option("--out", o->out, "write the JSON lines to this file (default: standard output)");

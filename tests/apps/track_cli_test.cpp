@@ -151,7 +151,9 @@ TEST_F(TrackCliTest, TheTruthTrackerReportsEachFramesGroundTruthPose) {
 
   const CommandRun live = Run("track --model mug --tracker truth --no-cache --input sim://static");
   EXPECT_EQ(live.exit_code, 2);
-  EXPECT_EQ(live.err, "touchtrack: --tracker truth: a live source (sim://static) has no ground truth; expected a sequence folder\n");
+  EXPECT_EQ(live.err,
+            "touchtrack: --tracker truth: a live source (sim://static) has no ground truth; expected a sequence folder, or "
+            "--sim-unpaced (the scene as a recorded sequence)\n");
 }
 
 TEST_F(TrackCliTest, BadInputIsOneLine) {
