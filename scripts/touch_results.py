@@ -17,7 +17,9 @@ about 440,000 frames, many hours here); --participants 2 --touches 3 --hold-s 1 
 output) and only scores it again.
 """
 import argparse
+import concurrent.futures
 import json
+import os
 import pathlib
 import shutil
 import statistics
@@ -72,6 +74,11 @@ def main() -> int:
     parser.add_argument("--work", type=pathlib.Path, default=REPO / "build" / "touch-results")
     parser.add_argument("--out", type=pathlib.Path, default=REPO / "docs" / "results" / "touch.md")
     parser.add_argument("--reuse", action="store_true", help="score the study and track output already in --work")
+    parser.add_argument("--images", action="store_true",
+                        help="write the study's images and track them from disk (the default streams each scene "
+                             "from the simulator: the same frames, no PNGs)")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                        help="track processes run at once (default: the number of CPUs)")
     parser.add_argument("--binary", type=pathlib.Path, default=BINARY,
                         help="the touchtrack to run (a copy keeps a long run safe from rebuilds)")
     args = parser.parse_args()
@@ -79,21 +86,56 @@ def main() -> int:
     if not BINARY.exists():
         print(f"touch_results: {BINARY} is missing; run ./setup.sh build first", file=sys.stderr)
         return 1
+    if args.jobs < 1:
+        print(f"touch_results: --jobs {args.jobs}: expected at least 1 track process", file=sys.stderr)
+        return 1
     data = args.work / "study"
+    # The study's settings, for `simulate --set` and, streamed, for `track --sim-set`.
+    study_settings = [f"sim.touch_study.n_participants={args.participants}",
+                      f"sim.touch_study.touches_per_zone={args.touches}",
+                      f"sim.touch_study.hold_s={args.hold_s}",
+                      f"sim.touch_study.seed={args.seed}"]
     if not (args.reuse and data.is_dir()):
         shutil.rmtree(args.work, ignore_errors=True)
         args.work.mkdir(parents=True)
-        simulated = run("simulate", "touch-study", "-o", str(data),
-                        "--set", f"sim.touch_study.n_participants={args.participants}",
-                        "--set", f"sim.touch_study.touches_per_zone={args.touches}",
-                        "--set", f"sim.touch_study.hold_s={args.hold_s}",
-                        "--set", f"sim.touch_study.seed={args.seed}")
+        simulated = run("simulate", "touch-study", "-o", str(data), *([] if args.images else ["--truth-only"]),
+                        *[a for setting in study_settings for a in ("--set", setting)])
         print(simulated.strip().splitlines()[-1], flush=True)
     figures = args.out.parent / "figures"
     figures.mkdir(parents=True, exist_ok=True)
     model = data / "models" / "obj_000001.ply"
     scenes = sorted((data / "test").iterdir())
     n_frames = sum(len(json.loads((s / "frames.json").read_text())) for s in scenes)
+
+    def scene_input(scene: pathlib.Path) -> list:
+        """track's --input for a scene: its folder of images, or the same scene simulated as it is read."""
+        if (scene / "depth").is_dir():
+            return ["--input", str(scene)]
+        return ["--input", "sim://touch-study", "--sim-scene", str(int(scene.name)), "--sim-unpaced",
+                *[a for setting in study_settings for a in ("--sim-set", setting)]]
+
+    def track(touch: str, pose: str, scene: pathlib.Path, out: pathlib.Path) -> None:
+        n_zones = json.loads((scene / "touch_gt.json").read_text())["n_zones"]
+        partial = out.with_name(out.name + ".part")  # renamed when complete: --reuse never takes a cut-off run
+        run("track", "--model", str(model), "--zones", str(REPO / "data" / "zones" / f"mug_{n_zones}.json"),
+            "--color", MUG_COLOR, "--touch", touch, "--tracker", pose, *scene_input(scene), "--out", str(partial))
+        partial.replace(out)
+
+    # Every track run first, --jobs at a time (each also simulates or decodes ahead on a thread of its own).
+    def out_of(touch: str, pose: str, scene: pathlib.Path) -> pathlib.Path:
+        return args.work / f"{touch}-{pose}-{scene.name}.jsonl"
+    runs = [(touch, pose, scene) for touch in TOUCHES for pose in POSES for scene in scenes
+            if not (args.reuse and out_of(touch, pose, scene).exists())]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = [pool.submit(track, touch, pose, scene, out_of(touch, pose, scene)) for touch, pose, scene in runs]
+        try:
+            for n_done, future in enumerate(concurrent.futures.as_completed(futures), start=1):
+                future.result()
+                if n_done % 10 == 0 or n_done == len(futures):
+                    print(f"tracked {n_done} of {len(futures)} scene runs", flush=True)
+        except BaseException:
+            pool.shutdown(cancel_futures=True)
+            raise
 
     reports = {}
     times_ms = {}
@@ -103,11 +145,7 @@ def main() -> int:
             outs = []
             touch_ms = []
             for scene in scenes:
-                n_zones = json.loads((scene / "touch_gt.json").read_text())["n_zones"]
-                out = args.work / f"{touch}-{pose}-{scene.name}.jsonl"
-                if not (args.reuse and out.exists()):
-                    run("track", "--model", str(model), "--zones", str(REPO / "data" / "zones" / f"mug_{n_zones}.json"),
-                        "--color", MUG_COLOR, "--touch", touch, "--tracker", pose, "--input", str(scene), "--out", str(out))
+                out = out_of(touch, pose, scene)
                 outs.append(out)
                 with out.open() as lines:
                     for line in lines:
