@@ -10,11 +10,24 @@ with `touchtrack eval-touch` and writes Table 5.1 for all of them beside the the
 figures, with the other figures of issue 6 and the contingency tables as SVG.
 
     scripts/touch_results.py [--participants 16] [--touches 10] [--hold-s 5] [--work DIR] [--reuse]
+                             [--jobs N] [--images]
+
+The study is not written as images: `simulate --truth-only` writes its ground truth (touch_gt.json
+and the rest, no PNGs), and each track run reads its scene from the simulator as a recorded
+sequence (`track --input sim://touch-study --sim-scene K --sim-unpaced` with the same settings):
+the same frames, bit for bit, so the same results as from the images, without the PNG encoding
+and decoding that took ~85 % of the time nor the ~400 KB a frame of disk. --images writes the
+PNG dataset and tracks it from disk as before. --jobs track processes run at once (each also
+simulates ahead on a second thread).
 
 The defaults are the thesis' full study (16 participants, 10 touches of each zone held 5 s:
-about 440,000 frames, many hours here); --participants 2 --touches 3 --hold-s 1 takes about
-15 minutes. --reuse keeps what an earlier run left in --work (the simulated study and the track
-output) and only scores it again.
+518,646 frames in 64 scenes, 372 MB of ground truth, each scene tracked 4 times). Measured on
+the 2-core machine here, streamed, ~9.5 ms of CPU a frame and run: about 2.7 hours with
+--jobs 2 when the machine is otherwise idle (4.7 hours measured with another study running
+beside it); from images it would need ~207 GB and about twice the time.
+--participants 1 --touches 1 --hold-s 0.5 (4 scenes, 1664 frames) takes about a minute.
+--reuse keeps what an earlier run left in --work (the study's ground truth and the complete
+track outputs) and only tracks what is missing, then scores it again.
 """
 import argparse
 import concurrent.futures
