@@ -210,8 +210,8 @@ def main() -> int:
         f"{args.hold_s:g} s, with hovers and approaches from varied directions: {n_trials} trials, "
         f"{n_frames} frames in {len(scenes)} scenes. "
         + ("This is the thesis' full study." if (args.participants, args.touches, args.hold_s) == (16, 10, 5.0) else
-           "The thesis' study is 16 participants × 10 touches held 5 s (about 440,000 frames); this smaller one "
-           "is what fits a working session here, so its figures carry the sampling error of its trial count."),
+           "The thesis' study is 16 participants × 10 touches held 5 s (518,646 frames as simulated here); this smaller one "
+           "is what fitted a working session, so its figures carry the sampling error of its trial count."),
         "",
         "Every scene is run through `touchtrack track --zones` with each touch detector (`--touch default`, "
         "ours; `--touch thesis`, the thesis' colour segmentation, hull and fingertip depth test) and each pose "

@@ -3,8 +3,6 @@
 // is the zone file's (io/zone_file.h).
 #include "touchtrack/io/touch_truth.h"
 
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +16,7 @@
 
 #include "io/image_codec.h"
 #include "io/sequence_readers.h"
+#include "io/json_fields.h"
 #include "io/json_numbers.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/zone_file.h"
@@ -64,96 +63,11 @@ OrderedJson FrameJson(const TouchTruthFrame& frame) {
   return out;
 }
 
-// Reading: every accessor names the field it reads in its error.
-class Fields {
- public:
-  Fields(const fs::path& file, const json& object, std::string field) : file_(file), object_(object), field_(std::move(field)) {}
-
-  [[nodiscard]] std::string Name(const char* key) const { return field_.empty() ? key : field_ + ": " + key; }
-
-  [[nodiscard]] const json& Get(const char* key, const char* expected) const {
-    const auto it = object_.find(key);
-    if (it == object_.end()) throw FieldError(file_, Name(key), std::string("missing; expected ") + expected);
-    return *it;
-  }
-
-  [[nodiscard]] bool Bool(const char* key) const {
-    const json& value = Get(key, "true or false");
-    if (!value.is_boolean()) throw FieldError(file_, Name(key), "expected true or false");
-    return value.get<bool>();
-  }
-
-  [[nodiscard]] std::int64_t Integer(const char* key, std::int64_t min_value, std::int64_t max_value) const {
-    const std::string expected = "an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]";
-    const json& value = Get(key, expected.c_str());
-    if (!value.is_number_integer()) throw FieldError(file_, Name(key), "expected " + expected);
-    const std::int64_t number = value.is_number_unsigned() && value.get<std::uint64_t>() >
-                                                                    static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
-                                    ? std::numeric_limits<std::int64_t>::max()
-                                    : value.get<std::int64_t>();
-    if (number < min_value || number > max_value) {
-      throw FieldError(file_, Name(key), std::to_string(number) + " is out of range; expected " + expected);
-    }
-    return number;
-  }
-
-  [[nodiscard]] int Int(const char* key, int min_value, int max_value) const {
-    return static_cast<int>(Integer(key, min_value, max_value));
-  }
-
-  [[nodiscard]] double Number(const char* key, const char* unit) const {
-    const std::string expected = std::string("a finite number") + unit;
-    const json& value = Get(key, expected.c_str());
-    if (!value.is_number() || !std::isfinite(value.get<double>())) throw FieldError(file_, Name(key), "expected " + expected);
-    return value.get<double>();
-  }
-
-  [[nodiscard]] std::string String(const char* key) const {
-    const json& value = Get(key, "a string");
-    if (!value.is_string()) throw FieldError(file_, Name(key), "expected a string");
-    return value.get<std::string>();
-  }
-
-  // Three finite numbers, scaled (0.001 for mm → m).
-  [[nodiscard]] Eigen::Vector3f Vector(const char* key, double scale, const char* unit) const {
-    const std::string expected = std::string("an array of 3 finite numbers") + unit;
-    return VectorFrom(Get(key, expected.c_str()), key, scale, expected);
-  }
-
-  [[nodiscard]] Eigen::Vector3f VectorFrom(const json& value, const char* key, double scale, const std::string& expected) const {
-    if (!value.is_array() || value.size() != 3) throw FieldError(file_, Name(key), "expected " + expected);
-    Eigen::Vector3f out;
-    for (std::size_t i = 0; i < 3; ++i) {
-      const json& element = value[i];
-      if (!element.is_number() || !std::isfinite(element.get<double>())) {
-        throw FieldError(file_, Name(key), "expected " + expected);
-      }
-      out[static_cast<Eigen::Index>(i)] = static_cast<float>(element.get<double>() * scale);
-    }
-    return out;
-  }
-
-  [[nodiscard]] const json& Array(const char* key) const {
-    const json& value = Get(key, "an array");
-    if (!value.is_array()) throw FieldError(file_, Name(key), "expected an array");
-    return value;
-  }
-
- private:
-  const fs::path& file_;
-  const json& object_;
-  std::string field_;
-};
-
 constexpr double kMetresPerMm = 0.001;
 constexpr std::int64_t kMaxImId = std::numeric_limits<std::int64_t>::max();
 constexpr int kMaxInt = std::numeric_limits<int>::max();
 
-float Mm(const Fields& fields, const char* key) {
-  return static_cast<float>(fields.Number(key, " (mm)") * kMetresPerMm);
-}
-
-void CheckZoneId(const fs::path& file, const ZoneSet& zones, const Fields& f, const char* key, int id) {
+void CheckZoneId(const fs::path& file, const ZoneSet& zones, const JsonFields& f, const char* key, int id) {
   if (id != kNoZone && zones.Find(id) == nullptr) {
     throw FieldError(file, f.Name(key), std::to_string(id) + " is not a zone of this file; expected -1 or a zone id");
   }
@@ -195,7 +109,7 @@ void WriteTouchTruth(const fs::path& file, const TouchTruth& truth) {
 TouchTruth ReadTouchTruth(const fs::path& file) {
   const json root = sequence_detail::ReadJsonFile(file);
   if (!root.is_object()) throw FileError(file, std::string("expected a JSON object (") + kTouchTruthFormat + ")");
-  const Fields top(file, root, "");
+  const JsonFields top(file, root, "");
   const std::string format = top.String("format");
   if (format != kTouchTruthFormat) {
     throw FieldError(file, "format", "'" + format + "' is not touch ground truth; expected '" + kTouchTruthFormat + "'");
@@ -212,8 +126,8 @@ TouchTruth ReadTouchTruth(const fs::path& file) {
   truth.participant = top.Int("participant", 0, kMaxInt);
   truth.n_zones = top.Int("n_zones", 0, kMaxInt);
   truth.description = top.String("description");
-  truth.finger_radius_m = Mm(top, "finger_radius_mm");
-  truth.hover_height_m = Mm(top, "hover_height_mm");
+  truth.finger_radius_m = top.Mm("finger_radius_mm");
+  truth.hover_height_m = top.Mm("hover_height_mm");
 
   truth.zones = ParseShapeZones(file, top.Array("zones").dump(), "zones");
 
@@ -221,7 +135,7 @@ TouchTruth ReadTouchTruth(const fs::path& file) {
   for (std::size_t i = 0; i < trials_json.size(); ++i) {
     const std::string field = "trials[" + std::to_string(i) + "]";
     if (!trials_json[i].is_object()) throw FieldError(file, field, "expected an object");
-    const Fields f(file, trials_json[i], field);
+    const JsonFields f(file, trials_json[i], field);
     TouchTrial trial;
     trial.trial_index = f.Int("trial", 0, kMaxInt);
     trial.zone_id = f.Int("zone", kNoZone, kMaxInt);
@@ -240,7 +154,7 @@ TouchTruth ReadTouchTruth(const fs::path& file) {
   for (std::size_t i = 0; i < frames_json.size(); ++i) {
     const std::string field = "frames[" + std::to_string(i) + "]";
     if (!frames_json[i].is_object()) throw FieldError(file, field, "expected an object");
-    const Fields f(file, frames_json[i], field);
+    const JsonFields f(file, frames_json[i], field);
     TouchTruthFrame frame;
     frame.im_id = f.Integer("im_id", 0, kMaxImId);
     if (!truth.frames.empty() && frame.im_id <= truth.frames.back().im_id) {
@@ -265,7 +179,7 @@ TouchTruth ReadTouchTruth(const fs::path& file) {
     frame.fingertip_tip_model_m = f.Vector("fingertip_tip_model_mm", kMetresPerMm, " (mm)");
     frame.fingertip_centre_camera_m = f.Vector("fingertip_centre_camera_mm", kMetresPerMm, " (mm)");
     frame.fingertip_tip_camera_m = f.Vector("fingertip_tip_camera_mm", kMetresPerMm, " (mm)");
-    frame.fingertip_distance_m = Mm(f, "fingertip_distance_mm");
+    frame.fingertip_distance_m = f.Mm("fingertip_distance_mm");
     truth.frames.push_back(std::move(frame));
   }
   return truth;

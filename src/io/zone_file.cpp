@@ -3,8 +3,6 @@
 // the same float.
 #include "touchtrack/io/zone_file.h"
 
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/sequence_readers.h"
+#include "io/json_fields.h"
 #include "io/json_numbers.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/io/atomic_file.h"
@@ -67,85 +66,7 @@ OrderedJson ZoneJson(const Zone& zone) {
   return out;
 }
 
-// Reading: every accessor names the field it reads in its error.
-class Fields {
- public:
-  Fields(const fs::path& file, const json& object, std::string field) : file_(file), object_(object), field_(std::move(field)) {}
-
-  [[nodiscard]] std::string Name(const char* key) const { return field_.empty() ? key : field_ + ": " + key; }
-  [[nodiscard]] bool Has(const char* key) const { return object_.contains(key); }
-
-  [[nodiscard]] const json& Get(const char* key, const std::string& expected) const {
-    const auto it = object_.find(key);
-    if (it == object_.end()) throw FieldError(file_, Name(key), "missing; expected " + expected);
-    return *it;
-  }
-
-  [[nodiscard]] int Int(const char* key, int min_value, int max_value) const {
-    const std::string expected = "an integer in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]";
-    const json& value = Get(key, expected);
-    if (!value.is_number_integer()) throw FieldError(file_, Name(key), "expected " + expected);
-    const bool huge = value.is_number_unsigned() && value.get<std::uint64_t>() > static_cast<std::uint64_t>(max_value);
-    const std::int64_t number = huge ? std::int64_t{max_value} + 1 : value.get<std::int64_t>();
-    if (number < min_value || number > max_value) {
-      throw FieldError(file_, Name(key), std::to_string(number) + " is out of range; expected " + expected);
-    }
-    return static_cast<int>(number);
-  }
-
-  [[nodiscard]] double Number(const char* key, const char* unit) const {
-    const std::string expected = std::string("a finite number") + unit;
-    const json& value = Get(key, expected);
-    if (!value.is_number() || !std::isfinite(value.get<double>())) throw FieldError(file_, Name(key), "expected " + expected);
-    return value.get<double>();
-  }
-
-  [[nodiscard]] float Mm(const char* key) const { return static_cast<float>(Number(key, " (mm)") * kMetresPerMm); }
-
-  [[nodiscard]] std::string String(const char* key) const {
-    const json& value = Get(key, "a string");
-    if (!value.is_string()) throw FieldError(file_, Name(key), "expected a string");
-    return value.get<std::string>();
-  }
-
-  // Three finite numbers, scaled (0.001 for mm → m).
-  [[nodiscard]] Eigen::Vector3f Vector(const char* key, double scale, const char* unit) const {
-    const std::string expected = std::string("an array of 3 finite numbers") + unit;
-    const json& value = Get(key, expected);
-    if (!value.is_array() || value.size() != 3) throw FieldError(file_, Name(key), "expected " + expected);
-    Eigen::Vector3f out;
-    for (std::size_t i = 0; i < 3; ++i) {
-      const json& element = value[i];
-      if (!element.is_number() || !std::isfinite(element.get<double>())) {
-        throw FieldError(file_, Name(key), "expected " + expected);
-      }
-      out[static_cast<Eigen::Index>(i)] = static_cast<float>(element.get<double>() * scale);
-    }
-    return out;
-  }
-
-  [[nodiscard]] Rgb8 Color(const char* key) const {
-    const std::string expected = "an array of 3 integers in [0, 255] (r, g, b)";
-    const json& value = Get(key, expected);
-    if (!value.is_array() || value.size() != 3) throw FieldError(file_, Name(key), "expected " + expected);
-    std::array<std::uint8_t, 3> channels{};
-    for (std::size_t i = 0; i < 3; ++i) {
-      const json& element = value[i];
-      if (!element.is_number_integer() || element.get<std::int64_t>() < 0 || element.get<std::int64_t>() > 255) {
-        throw FieldError(file_, Name(key), "expected " + expected);
-      }
-      channels[i] = static_cast<std::uint8_t>(element.get<std::int64_t>());
-    }
-    return {channels[0], channels[1], channels[2]};
-  }
-
- private:
-  const fs::path& file_;
-  const json& object_;
-  std::string field_;
-};
-
-ZoneShape ReadShape(const fs::path& file, const Fields& f, const std::string& shape, const char* expected_shapes) {
+ZoneShape ReadShape(const fs::path& file, const JsonFields& f, const std::string& shape, const char* expected_shapes) {
   if (shape == "box") {
     return BoxZone{f.Vector("min_mm", kMetresPerMm, " (mm)"), f.Vector("max_mm", kMetresPerMm, " (mm)")};
   }
@@ -168,7 +89,7 @@ ZoneShape ReadShape(const fs::path& file, const Fields& f, const std::string& sh
 
 ZoneEntry ReadEntry(const fs::path& file, const json& value, const std::string& field, bool allow_vertex_zones) {
   if (!value.is_object()) throw FieldError(file, field, "expected an object with id, name and shape");
-  const Fields f(file, value, field);
+  const JsonFields f(file, value, field);
   ZoneEntry entry;
   entry.id = f.Int("id", 0, kMaxInt);
   entry.name = f.String("name");
@@ -260,7 +181,7 @@ ZoneSet ParseShapeZones(const fs::path& file, std::string_view zones_json, std::
 ZoneFile ReadZoneFile(const fs::path& file) {
   const json root = sequence_detail::ReadJsonFile(file);
   if (!root.is_object()) throw FileError(file, std::string("expected a JSON object (") + kZoneFileFormat + ")");
-  const Fields top(file, root, "");
+  const JsonFields top(file, root, "");
   const std::string format = top.String("format");
   if (format != kZoneFileFormat) {
     throw FieldError(file, "format", "'" + format + "' is not a zone file; expected '" + kZoneFileFormat + "'");
