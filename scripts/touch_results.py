@@ -22,9 +22,9 @@ simulates ahead on a second thread).
 
 The defaults are the thesis' full study (16 participants, 10 touches of each zone held 5 s:
 518,646 frames in 64 scenes, 372 MB of ground truth, each scene tracked 4 times). Measured on
-the 2-core machine here, streamed, ~9.5 ms of CPU a frame and run: about 2.7 hours with
---jobs 2 when the machine is otherwise idle (4.7 hours measured with another study running
-beside it); from images it would need ~207 GB and about twice the time.
+the 2-core machine here, streamed: --participants 16 --touches 3 --hold-s 5 (156,845 frames)
+took 34.5 minutes with --jobs 2, 6.3 ms of CPU a frame and run, so the full study takes about
+2 hours; from images it would need ~207 GB and about twice the time.
 --participants 1 --touches 1 --hold-s 0.5 (4 scenes, 1664 frames) takes about a minute.
 --reuse keeps what an earlier run left in --work (the study's ground truth and the complete
 track outputs) and only tracks what is missing, then scores it again.
