@@ -49,6 +49,7 @@ void DefaultTouchDetector::Reset() {
   down_contacts_model_m_.clear();
   down_gaps_m_.clear();
   radius_history_.clear();
+  held_fingertip_model_m_.reset();
 }
 
 void DefaultTouchDetector::RenderModel(const TouchInput& input, const CropRect& rect) {
@@ -182,7 +183,10 @@ bool DefaultTouchDetector::SelectFinger() {
       }
     }
     candidate.end = members_.size();
-    if (candidate.size < params_.min_finger_px || (candidate.n_over == 0 && !near_silhouette)) continue;
+    // (During a touch the fingertip under the hand can show as few pixels: near the held
+    // fingertip fewer count.)
+    const int min_px = NearHeldFingertip(candidate) ? params_.min_held_finger_px : params_.min_finger_px;
+    if (candidate.size < min_px || (candidate.n_over == 0 && !near_silhouette)) continue;
     if (static_cast<float>(candidate.n_object_color) > params_.max_object_color_share * static_cast<float>(candidate.size)) {
       continue;  // the object's own edge outside the rendered one
     }
@@ -203,6 +207,17 @@ bool DefaultTouchDetector::SelectFinger() {
       best = &candidate;
     }
   }
+  // During a touch, the finger that made it: of the reaching regions, the one nearest the last
+  // contact's fingertip, when within finger_continuity_m of it.
+  float nearest_m = params_.finger_continuity_m;
+  for (const Candidate& candidate : candidates_) {
+    if (any_reaches && !candidate.reaches) continue;
+    const float distance_m = HeldFingertipDistanceM(candidate);
+    if (distance_m < nearest_m) {
+      nearest_m = distance_m;
+      best = &candidate;
+    }
+  }
   finger_.clear();
   if (best == nullptr) return false;
   for (std::size_t k = best->begin; k < best->end; ++k) {
@@ -215,6 +230,23 @@ bool DefaultTouchDetector::SelectFinger() {
     finger_.push_back(point);
   }
   return true;
+}
+
+// The distance from the held touch's last fingertip to the region's nearest point; +inf when
+// no touch is held or pending, or finger_continuity_m is 0.
+float DefaultTouchDetector::HeldFingertipDistanceM(const Candidate& candidate) const {
+  if (!held_fingertip_model_m_ || !(params_.finger_continuity_m > 0.0F)) return std::numeric_limits<float>::infinity();
+  const Eigen::Vector3f held_camera = model_T_camera_.inverse(Eigen::Isometry) * *held_fingertip_model_m_;
+  float nearest_sq = std::numeric_limits<float>::infinity();
+  for (std::size_t k = candidate.begin; k < candidate.end; ++k) {
+    const auto i = static_cast<std::size_t>(members_[k]);
+    if (kind_[i] != kColorOnly) nearest_sq = std::min(nearest_sq, (measured_camera_[i] - held_camera).squaredNorm());
+  }
+  return std::sqrt(nearest_sq);
+}
+
+bool DefaultTouchDetector::NearHeldFingertip(const Candidate& candidate) const {
+  return HeldFingertipDistanceM(candidate) < params_.finger_continuity_m;
 }
 
 // Whether p_camera lies in the model's box grown by the search radius: points outside it are
@@ -560,6 +592,11 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
   result.touching = touching_;
   // While a touch is under way (or about to be), the contact is the smoothed one.
   const bool down_pending = !touching_ && !down_gaps_m_.empty();
+  if (!touching_ && !down_pending) {
+    held_fingertip_model_m_.reset();
+  } else if (result.contact || pending) {
+    held_fingertip_model_m_ = model_T_camera_ * result.fingertip_camera_m;
+  }
   if ((touching_ || down_pending) && smoothed_contact_model_m_) result.contact_model_m = smoothed_contact_model_m_;
   if (!touching_ && !down_pending && !result.contact) smoothed_contact_model_m_.reset();
   if (result.contact_model_m && input.zones != nullptr) result.zone_id = input.zones->ZoneIdAt(*result.contact_model_m);

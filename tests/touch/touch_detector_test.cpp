@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "touchtrack/core/error.h"
 #include "touchtrack/sim/hand_model.h"
 #include "touchtrack/sim/primitives.h"
+#include "touchtrack/sim/simulated_sequence.h"
 #include "touchtrack/sim/touch_study.h"
 #include "touchtrack/touch/default_touch_detector.h"
 
@@ -334,6 +336,59 @@ TEST(TouchDetectorTest, AHeldTouchSurvivesAMomentsLossOfThePose) {
     result = detector->Update(input);
     EXPECT_TRUE(result.touching);
   }
+}
+
+// In the touch study's 5 s holds (16 participants, 3 touches of each zone, seed 1) participant
+// 11's fingertip showed only 9-22 pixels past the hand that covered the rest of the finger;
+// in the frames it showed fewer than min_finger_px the hand was taken for the finger, 7 cm
+// away, and the held touch of trial 13 (6 zones) broke into several. While a touch is held, a
+// region within finger_continuity_m of its fingertip needs only min_held_finger_px. That
+// hold, simulated as the study simulates it (the true pose): the touch breaks less than half
+// as often as with the small-region rule off.
+TEST(TouchDetectorTest, AHeldTouchKeepsAFingertipThatShowsOnlyAFewPixelsPastTheHand) {
+  TouchStudyParams study;
+  study.n_participants = 16;
+  study.touches_per_zone = 3;
+  study.hold_s = 5.0F;
+  study.seed = 1;
+  auto scenario = std::make_unique<TouchStudyScenario>(study, MugParams{}, HandParams{});
+  constexpr std::size_t kScene = 41;  // participant 11, 6 zones
+  ASSERT_EQ(scenario->participant_of(kScene).participant, 11);
+  ASSERT_EQ(scenario->n_zones_of(kScene), 6);
+  const ZoneSet zones = scenario->zones_of(kScene);
+  const Mesh mesh = scenario->models().front().mesh_m;
+  const PreparedModel model = Prepare(mesh);
+  SimulatedSequence frames(std::move(scenario), kScene, RenderParams{}, KinectSensorParams{});
+  constexpr int kHoldStart = 3173;  // trial 13's touch, to 3323
+  constexpr int kHoldEnd = 3323;
+  std::vector<RgbdFrame> hold;
+  for (int i = kHoldStart; i < kHoldEnd; ++i) hold.push_back(frames.ReadFrame(static_cast<std::size_t>(i)));
+
+  const auto count_breaks = [&](const TouchParams& params) {
+    const auto detector = MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{});
+    int n_breaks = 0;
+    bool was_touching = false;
+    for (std::size_t k = 0; k < hold.size(); ++k) {
+      TouchInput input;
+      input.frame = &hold[k];
+      input.model = &model;
+      input.mesh = &mesh;
+      input.camera_T_model = frames.ObjectGroundTruth(static_cast<std::size_t>(kHoldStart) + k).at(0).camera_T_model;
+      input.zones = &zones;
+      input.object_color = Rgb8{25, 40, 110};
+      const TouchResult result = detector->Update(input);
+      n_breaks += was_touching && !result.touching ? 1 : 0;
+      was_touching = result.touching;
+    }
+    return n_breaks;
+  };
+  TouchParams off;
+  off.min_held_finger_px = off.min_finger_px;
+  const int n_breaks_off = count_breaks(off);
+  const int n_breaks = count_breaks(TouchParams{});
+  std::printf("trial 13's hold broke %d times, %d with the small-region rule off\n", n_breaks, n_breaks_off);
+  EXPECT_GE(n_breaks_off, 4) << "the case the rule is for";
+  EXPECT_LE(2 * n_breaks, n_breaks_off);
 }
 
 // One frame's contact far from the others (the finger seen elsewhere, or the pose off, for a

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,6 +43,8 @@ class DefaultTouchDetector final : public TouchDetector {
   void Classify(const TouchInput& input);
   [[nodiscard]] bool ExplainedBySilhouette(int x, int y, float z) const;
   bool SelectFinger();
+  [[nodiscard]] float HeldFingertipDistanceM(const Candidate& candidate) const;
+  [[nodiscard]] bool NearHeldFingertip(const Candidate& candidate) const;
   [[nodiscard]] bool InSearchBox(const Eigen::Vector3f& p_camera) const;
   [[nodiscard]] bool Reaches(const Candidate& candidate) const;
   // Nearest rendered surface point to p_camera, searched around its pixel (stride px apart).
@@ -84,6 +87,7 @@ class DefaultTouchDetector final : public TouchDetector {
   std::vector<Eigen::Vector3f> down_contacts_model_m_;  // raw contact points of the pending touch's frames (newest last)
   std::vector<float> down_gaps_m_;                      // the gaps of its frames, one per frame (newest last)
   std::vector<float> radius_history_;  // the finger's measured radii, this sequence
+  std::optional<Eigen::Vector3f> held_fingertip_model_m_;  // the fingertip of the held or pending touch's last contact
 };
 
 }  // namespace touchtrack

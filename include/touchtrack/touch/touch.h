@@ -63,6 +63,7 @@ struct TouchParams {
   float behind_margin_m = 0.03F;        // points this far behind the model's farthest depth are background
   float max_neighbour_jump_m = 0.02F;   // neighbouring pixels of one region differ in depth by less
   int min_finger_px = 12;               // smaller occluder regions are noise
+  int min_held_finger_px = 4;           //   or, within finger_continuity_m of a held touch's fingertip, smaller than this
   float search_radius_m = 0.025F;       // surface points are searched this far around a finger point
   float near_band_m = 0.006F;           // finger points this much farther than the nearest are not the tip
   float tip_length_m = 0.012F;          // the tip: finger points this far from the extreme along the finger
@@ -88,6 +89,8 @@ struct TouchParams {
                                         //   object itself off the pose (an edge a millimetre out), no finger
   float object_saturation_tolerance = 0.2F;  // a model colour: its hue, and its saturation within this
   float contact_smoothing = 0.5F;       // share of the previous contact point kept while touching
+  float finger_continuity_m = 0.03F;    // while a touch is held or pending, the finger is the region reaching the
+                                        //   object within this of the last contact's fingertip (0: off)
 
   template <class Visitor>
   void VisitFields(Visitor& v) {
@@ -101,6 +104,9 @@ struct TouchParams {
     v("max_neighbour_jump_m", max_neighbour_jump_m, ParamRange{0.001, 0.5},
       "neighbouring pixels of one occluder region differ in depth by less: larger merges more");
     v("min_finger_px", min_finger_px, ParamRange{1, 100000}, "occluder regions with fewer pixels are noise");
+    v("min_held_finger_px", min_held_finger_px, ParamRange{1, 100000},
+      "while a touch is held or about to start, a region within finger_continuity_m of its fingertip needs only this "
+      "many pixels (a fingertip peeking past the hand that covers the rest of the finger showed 9-22)");
     v("search_radius_m", search_radius_m, ParamRange{0.002, 0.2},
       "surface points are searched this far around a finger point: larger finds far surfaces, costs time");
     v("near_band_m", near_band_m, ParamRange{0.0, 0.1}, "finger points farther than the nearest by this are not the tip");
@@ -141,6 +147,10 @@ struct TouchParams {
     v("object_saturation_tolerance", object_saturation_tolerance, ParamRange{0.0, 1.0},
       "a pixel has a model colour when its hue is within color_hue_tolerance of it and its saturation within this "
       "(skin is a paler red than a red mug)");
+    v("finger_continuity_m", finger_continuity_m, ParamRange{0.0, 1.0},
+      "while a touch is held or about to start, of the regions that reach the object the finger is the one with a "
+      "point within this of the last contact frame's fingertip, if any (another part of the hand reaching the object "
+      "as well took over every other frame, 7 cm away, and broke a held touch into several); 0: off");
     v("contact_smoothing", contact_smoothing, ParamRange{0.0, 0.99},
       "share of the previous contact point kept while touching: steadier, lags more");
   }
