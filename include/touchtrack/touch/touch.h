@@ -19,7 +19,9 @@
 //   rendered silhouette (the tracked pose a millimetre off), no finger. Hysteresis
 //   (enter/leave gaps) and minimum frame counts turn the raw contact into `touching`; a
 //   touch starts once the contact points of its first frames agree, at their median (so a
-//   stray frame names no zone); while a touch is pending or held the contact is smoothed.
+//   stray frame names no zone); while a touch is pending or held the contact is smoothed,
+//   and the finger is the region near its last fingertip (finger_continuity_m), which then
+//   needs only min_held_finger_px pixels (a fingertip peeking past the hand).
 // - kThesis (ThesisTouchDetector): the thesis' pipeline as published, as a baseline.
 //
 // Camera frame: OpenCV; model frame of the PreparedModel; metres.
