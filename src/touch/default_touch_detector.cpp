@@ -151,6 +151,11 @@ bool DefaultTouchDetector::SelectFinger() {
   component_.assign(n, -1);
   members_.clear();
   candidates_.clear();
+  // The held touch's last fingertip, this frame's camera frame (none: no touch held or pending).
+  std::optional<Eigen::Vector3f> held_camera;
+  if (held_fingertip_model_m_ && params_.finger_continuity_m > 0.0F) {
+    held_camera = model_T_camera_.inverse(Eigen::Isometry) * *held_fingertip_model_m_;
+  }
   int n_components = 0;
   for (std::size_t seed = 0; seed < n; ++seed) {
     if (kind_[seed] == kNothing || component_[seed] >= 0) continue;
@@ -185,7 +190,9 @@ bool DefaultTouchDetector::SelectFinger() {
     candidate.end = members_.size();
     // (During a touch the fingertip under the hand can show as few pixels: near the held
     // fingertip fewer count.)
-    const int min_px = NearHeldFingertip(candidate) ? params_.min_held_finger_px : params_.min_finger_px;
+    candidate.held_distance_m = HeldFingertipDistanceM(candidate, held_camera);
+    const int min_px =
+        candidate.held_distance_m < params_.finger_continuity_m ? params_.min_held_finger_px : params_.min_finger_px;
     if (candidate.size < min_px || (candidate.n_over == 0 && !near_silhouette)) continue;
     if (static_cast<float>(candidate.n_object_color) > params_.max_object_color_share * static_cast<float>(candidate.size)) {
       continue;  // the object's own edge outside the rendered one
@@ -212,9 +219,8 @@ bool DefaultTouchDetector::SelectFinger() {
   float nearest_m = params_.finger_continuity_m;
   for (const Candidate& candidate : candidates_) {
     if (any_reaches && !candidate.reaches) continue;
-    const float distance_m = HeldFingertipDistanceM(candidate);
-    if (distance_m < nearest_m) {
-      nearest_m = distance_m;
+    if (candidate.held_distance_m < nearest_m) {
+      nearest_m = candidate.held_distance_m;
       best = &candidate;
     }
   }
@@ -232,21 +238,17 @@ bool DefaultTouchDetector::SelectFinger() {
   return true;
 }
 
-// The distance from the held touch's last fingertip to the region's nearest point; +inf when
-// no touch is held or pending, or finger_continuity_m is 0.
-float DefaultTouchDetector::HeldFingertipDistanceM(const Candidate& candidate) const {
-  if (!held_fingertip_model_m_ || !(params_.finger_continuity_m > 0.0F)) return std::numeric_limits<float>::infinity();
-  const Eigen::Vector3f held_camera = model_T_camera_.inverse(Eigen::Isometry) * *held_fingertip_model_m_;
+// The distance from held_camera (the held touch's last fingertip) to the region's nearest
+// point; +inf without one.
+float DefaultTouchDetector::HeldFingertipDistanceM(const Candidate& candidate,
+                                                   const std::optional<Eigen::Vector3f>& held_camera) const {
+  if (!held_camera) return std::numeric_limits<float>::infinity();
   float nearest_sq = std::numeric_limits<float>::infinity();
   for (std::size_t k = candidate.begin; k < candidate.end; ++k) {
     const auto i = static_cast<std::size_t>(members_[k]);
-    if (kind_[i] != kColorOnly) nearest_sq = std::min(nearest_sq, (measured_camera_[i] - held_camera).squaredNorm());
+    if (kind_[i] != kColorOnly) nearest_sq = std::min(nearest_sq, (measured_camera_[i] - *held_camera).squaredNorm());
   }
   return std::sqrt(nearest_sq);
-}
-
-bool DefaultTouchDetector::NearHeldFingertip(const Candidate& candidate) const {
-  return HeldFingertipDistanceM(candidate) < params_.finger_continuity_m;
 }
 
 // Whether p_camera lies in the model's box grown by the search radius: points outside it are

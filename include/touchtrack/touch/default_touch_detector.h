@@ -37,14 +37,14 @@ class DefaultTouchDetector final : public TouchDetector {
     int size = 0;          // pixels in front of it or beside its silhouette
     int n_object_color = 0;  // of them, pixels of a model colour (hue and saturation)
     bool reaches = false;  // some of its points within search_radius_m of the surface (worked out when it matters)
+    float held_distance_m = 0.0F;  // from the held touch's last fingertip to its nearest point (+inf: none held)
   };
 
   void RenderModel(const TouchInput& input, const CropRect& rect);
   void Classify(const TouchInput& input);
   [[nodiscard]] bool ExplainedBySilhouette(int x, int y, float z) const;
   bool SelectFinger();
-  [[nodiscard]] float HeldFingertipDistanceM(const Candidate& candidate) const;
-  [[nodiscard]] bool NearHeldFingertip(const Candidate& candidate) const;
+  [[nodiscard]] float HeldFingertipDistanceM(const Candidate& candidate, const std::optional<Eigen::Vector3f>& held_camera) const;
   [[nodiscard]] bool InSearchBox(const Eigen::Vector3f& p_camera) const;
   [[nodiscard]] bool Reaches(const Candidate& candidate) const;
   // Nearest rendered surface point to p_camera, searched around its pixel (stride px apart).
