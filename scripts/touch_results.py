@@ -34,6 +34,7 @@ import concurrent.futures
 import json
 import os
 import pathlib
+import re
 import shutil
 import statistics
 import subprocess
@@ -65,6 +66,24 @@ def run(*args: str) -> str:
     if done.returncode != 0:
         sys.exit(f"touch_results: touchtrack {' '.join(args)} failed ({done.returncode}):\n{done.stdout}")
     return done.stdout
+
+
+def touch_defaults() -> dict:
+    """The default touch detector's parameters, name to default text, as `touchtrack params touch` lists them."""
+    defaults = {}
+    stage = None
+    for line in run("params", "touch").splitlines():
+        header = re.match(r"\[([\w.]+)\]", line)
+        if header:
+            stage = header.group(1)
+        found = re.match(r"\s+(\w+) \(\w+, default ([^,]+),", line)
+        if found and stage == "touch":
+            defaults[found.group(1)] = found.group(2)
+    return defaults
+
+
+def millimetres(metres: str) -> str:
+    return f"{float(metres) * 1000:g} mm"
 
 
 def thesis_misses(n_zones: int) -> str:
@@ -181,6 +200,7 @@ def main() -> int:
     for scene, out in zip(scenes, outs_of[("default", "truth")]):
         truth = json.loads((scene / "touch_gt.json").read_text())
         by_participant.setdefault(truth["participant"], (truth["hover_height_mm"], []))[1].append((scene, out))
+    touch = touch_defaults()
     hover_rows = []
     for participant, (height_mm, pairs) in sorted(by_participant.items()):
         report = args.work / f"hover-{participant}.json"
@@ -286,9 +306,14 @@ def main() -> int:
         "height, drawn between `hover_height_min_m` and `hover_height_max_m` (5–30 mm). A finger hovering about "
         "6 mm above the mug at 1 m is two of the Kinect's depth steps there (about 3 mm each) from the surface, "
         "so with the sensor's noise single frames of it read as close as a touch; a touch starts only after "
-        "`touch.min_down_frames` (3) consecutive frames within `touch.enter_gap_m` (4 mm), or within "
-        "`touch.enter_max_gap_m` (5 mm) with a mean within `touch.enter_mean_gap_m` (3 mm), which that noise "
-        "rarely lasts.",
+        f"`touch.min_down_frames` ({touch['min_down_frames']}) consecutive frames within `touch.enter_gap_m` "
+        f"({millimetres(touch['enter_gap_m'])}), or within `touch.enter_max_gap_m` "
+        f"({millimetres(touch['enter_max_gap_m'])}) with a mean within `touch.enter_mean_gap_m` "
+        f"({millimetres(touch['enter_mean_gap_m'])}), which that noise rarely lasts. A touch ends after "
+        f"`touch.min_up_frames` ({touch['min_up_frames']}) frames farther than `touch.leave_gap_m` "
+        f"({millimetres(touch['leave_gap_m'])}); a frame without a finger, or with one whose tip reaches no surface "
+        f"within `touch.search_radius_m` ({millimetres(touch['search_radius_m'])}: the hand measured, the tip "
+        f"hidden), is survived for `touch.max_missing_frames` ({touch['max_missing_frames']}).",
         "",
         "| participant | hover height, mm | hover frames | false touches |",
         "|---|---|---|---|",

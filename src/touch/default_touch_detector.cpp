@@ -586,7 +586,10 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
   } else if (result.contact) {
     up_count_ = 0;
     missing_count_ = 0;
-  } else if (!result.finger_found) {
+  } else if (!result.finger_found || !result.contact_model_m) {
+    // No finger, or one whose tip reaches no surface within search_radius_m: the tip hidden
+    // for a frame (another part of the hand was measured), not a lift, which passes through
+    // the gaps between leave_gap_m and that radius first.
     if (++missing_count_ > params_.max_missing_frames) touching_ = false;
   } else if (++up_count_ >= params_.min_up_frames) {
     touching_ = false;

@@ -11,6 +11,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -341,11 +342,14 @@ TEST(TouchDetectorTest, AHeldTouchSurvivesAMomentsLossOfThePose) {
 // In the touch study's 5 s holds (16 participants, 3 touches of each zone, seed 1) participant
 // 11's fingertip showed only 9-22 pixels past the hand that covered the rest of the finger;
 // in the frames it showed fewer than min_finger_px the hand was taken for the finger, 7 cm
-// away, and the held touch of trial 13 (6 zones) broke into several. While a touch is held, a
-// region within finger_continuity_m of its fingertip needs only min_held_finger_px. That
-// hold, simulated as the study simulates it (the true pose): the touch breaks less than half
-// as often as with the small-region rule off.
-TEST(TouchDetectorTest, AHeldTouchKeepsAFingertipThatShowsOnlyAFewPixelsPastTheHand) {
+// away, and the held touch of trial 13 (6 zones) broke into several. Two rules keep it: while
+// a touch is held, a region within finger_continuity_m of its fingertip needs only
+// min_held_finger_px; and a finger whose tip reaches no surface within search_radius_m (the
+// hand, its tip hidden) is a frame without a finger, which a held touch survives for
+// max_missing_frames, not a lift (trials 7 and 14 of the same participant and zone showed
+// it). Those holds, simulated as the study simulates them (the true pose): with both rules
+// they break once at most; with neither (and touch_up after 2 frames, as before them) 31 times.
+TEST(TouchDetectorTest, AHeldTouchSurvivesItsFingertipHiddenOrShowingOnlyAFewPixels) {
   TouchStudyParams study;
   study.n_participants = 16;
   study.touches_per_zone = 3;
@@ -359,36 +363,44 @@ TEST(TouchDetectorTest, AHeldTouchKeepsAFingertipThatShowsOnlyAFewPixelsPastTheH
   const Mesh mesh = scenario->models().front().mesh_m;
   const PreparedModel model = Prepare(mesh);
   SimulatedSequence frames(std::move(scenario), kScene, RenderParams{}, KinectSensorParams{});
-  constexpr int kHoldStart = 3173;  // trial 13's touch, to 3323
-  constexpr int kHoldEnd = 3323;
-  std::vector<RgbdFrame> hold;
-  for (int i = kHoldStart; i < kHoldEnd; ++i) hold.push_back(frames.ReadFrame(static_cast<std::size_t>(i)));
+  // The held touches of trials 7, 13 and 14 (zone 3 each), frame ranges [begin, end).
+  const std::vector<std::pair<int, int>> holds = {{1733, 1883}, {3173, 3323}, {3409, 3559}};
+  std::vector<std::vector<RgbdFrame>> hold_frames;
+  for (const auto& [begin, end] : holds) {
+    hold_frames.emplace_back();
+    for (int i = begin; i < end; ++i) hold_frames.back().push_back(frames.ReadFrame(static_cast<std::size_t>(i)));
+  }
 
   const auto count_breaks = [&](const TouchParams& params) {
-    const auto detector = MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{});
     int n_breaks = 0;
-    bool was_touching = false;
-    for (std::size_t k = 0; k < hold.size(); ++k) {
-      TouchInput input;
-      input.frame = &hold[k];
-      input.model = &model;
-      input.mesh = &mesh;
-      input.camera_T_model = frames.ObjectGroundTruth(static_cast<std::size_t>(kHoldStart) + k).at(0).camera_T_model;
-      input.zones = &zones;
-      input.object_color = Rgb8{25, 40, 110};
-      const TouchResult result = detector->Update(input);
-      n_breaks += was_touching && !result.touching ? 1 : 0;
-      was_touching = result.touching;
+    for (std::size_t h = 0; h < holds.size(); ++h) {
+      const auto detector = MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{});
+      bool was_touching = false;
+      for (std::size_t k = 0; k < hold_frames[h].size(); ++k) {
+        TouchInput input;
+        input.frame = &hold_frames[h][k];
+        input.model = &model;
+        input.mesh = &mesh;
+        input.camera_T_model =
+            frames.ObjectGroundTruth(static_cast<std::size_t>(holds[h].first) + k).at(0).camera_T_model;
+        input.zones = &zones;
+        input.object_color = Rgb8{25, 40, 110};
+        const TouchResult result = detector->Update(input);
+        n_breaks += was_touching && !result.touching ? 1 : 0;
+        was_touching = result.touching;
+      }
     }
     return n_breaks;
   };
-  TouchParams off;
-  off.min_held_finger_px = off.min_finger_px;
-  const int n_breaks_off = count_breaks(off);
   const int n_breaks = count_breaks(TouchParams{});
-  std::printf("trial 13's hold broke %d times, %d with the small-region rule off\n", n_breaks, n_breaks_off);
-  EXPECT_GE(n_breaks_off, 4) << "the case the rule is for";
-  EXPECT_LE(2 * n_breaks, n_breaks_off);
+  TouchParams without;
+  without.min_held_finger_px = without.min_finger_px;
+  without.max_missing_frames = 0;  // a frame without a finger (or with one reaching no surface) ends the touch
+  without.min_up_frames = 2;
+  const int n_breaks_without = count_breaks(without);
+  std::printf("the 3 holds broke %d times; %d times without the rules\n", n_breaks, n_breaks_without);
+  EXPECT_LE(n_breaks, 1);  // 1: trial 14's fingertip read 8-11 mm off for 3 frames
+  EXPECT_GE(n_breaks_without, 10) << "the case the rules are for";
 }
 
 // One frame's contact far from the others (the finger seen elsewhere, or the pose off, for a

@@ -21,7 +21,8 @@
 //   touch starts once the contact points of its first frames agree, at their median (so a
 //   stray frame names no zone); while a touch is pending or held the contact is smoothed,
 //   and the finger is the region near its last fingertip (finger_continuity_m), which then
-//   needs only min_held_finger_px pixels (a fingertip peeking past the hand).
+//   needs only min_held_finger_px pixels (a fingertip peeking past the hand); a finger whose
+//   tip reaches no surface within search_radius_m counts as none seen (max_missing_frames).
 // - kThesis (ThesisTouchDetector): the thesis' pipeline as published, as a baseline.
 //
 // Camera frame: OpenCV; model frame of the PreparedModel; metres.
@@ -82,8 +83,9 @@ struct TouchParams {
   float leave_gap_m = 0.007F;           // a touch ends once the gap exceeds this (hysteresis)
   int min_down_frames = 3;              // consecutive contact frames before touching (a hover's noise rarely lasts 3)
   float max_down_spread_m = 0.01F;      // ... and their contact points this close to their median (the contact settled)
-  int min_up_frames = 2;                // consecutive non-contact frames before a touch ends
-  int max_missing_frames = 3;           // frames a held touch survives without a finger seen or a pose
+  int min_up_frames = 3;                // consecutive non-contact frames before a touch ends
+  int max_missing_frames = 3;           // frames a held touch survives without a finger seen (or one reaching no
+                                        //   surface within search_radius_m) or a pose
   bool use_color = true;                // colour as the second cue (needs the frame's colour and mesh colours)
   float color_hue_tolerance = 0.08F;    // hue distance (0-1 circle) beyond which a pixel is not the model's colour
   float color_min_saturation = 0.15F;   // less saturated pixels or model colours carry no usable hue
@@ -138,8 +140,12 @@ struct TouchParams {
     v("max_down_spread_m", max_down_spread_m, ParamRange{0.0, 1.0},
       "a touch starts once the contact points of those frames are this close to their median (one frame's outlier or a "
       "finger still sliding over the rim waits; after 3 × min_down_frames it starts anyway), and its zone is that median's");
-    v("min_up_frames", min_up_frames, ParamRange{1, 1000}, "consecutive non-contact frames before a touch ends");
-    v("max_missing_frames", max_missing_frames, ParamRange{0, 1000}, "frames a touch survives with no finger seen, or with the object not tracked (a moment's loss under the hand)");
+    v("min_up_frames", min_up_frames, ParamRange{1, 1000},
+      "consecutive non-contact frames before a touch ends: a held fingertip misread for two frames does not end it "
+      "(each more costs touch_up a frame)");
+    v("max_missing_frames", max_missing_frames, ParamRange{0, 1000},
+      "frames a touch survives with no finger seen (or one whose tip reaches no surface within search_radius_m: the tip "
+      "hidden, a knuckle measured), or with the object not tracked (a moment's loss under the hand)");
     v("use_color", use_color, ParamRange{}, "colour as the second cue (hue against the model's rendered vertex colours)");
     v("color_hue_tolerance", color_hue_tolerance, ParamRange{0.0, 0.5}, "hue distance beyond which a pixel is not the model's colour");
     v("color_min_saturation", color_min_saturation, ParamRange{0.0, 1.0}, "pixels or model colours less saturated carry no hue");
