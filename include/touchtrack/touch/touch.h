@@ -78,7 +78,7 @@ struct TouchParams {
   float fingertip_reach_m = 0.03F;      // the finger's points this near the tip fit its cylinder and end
   float sphere_inlier_m = 0.0025F;      // the capsule fit's trimmed steps use the points this close to it
   float enter_gap_m = 0.004F;           // raw contact: the fitted sphere's gap to the surface at most this
-  float enter_mean_gap_m = 0.003F;      // or, over min_down_frames frames, the gap's mean at most this
+  float enter_mean_gap_m = 0.0035F;     // or, over min_down_frames frames, the gap's mean at most this
   float enter_max_gap_m = 0.005F;       //   and each frame's at most this
   float leave_gap_m = 0.007F;           // a touch ends once the gap exceeds this (hysteresis)
   int min_down_frames = 3;              // consecutive contact frames before touching (a hover's noise rarely lasts 3)
