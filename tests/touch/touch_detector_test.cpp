@@ -339,6 +339,57 @@ TEST(TouchDetectorTest, AHeldTouchSurvivesAMomentsLossOfThePose) {
   }
 }
 
+// A held touch whose finger, for a frame or two, reaches no surface within search_radius_m
+// (the hand measured, the fingertip hidden behind it: 25 mm − r off, all at once) survives
+// it as it survives a frame without a finger, for max_missing_frames. A finger lifting off
+// passes through the gaps beyond leave_gap_m first, and min_up_frames of those end it.
+TEST(TouchDetectorTest, AHeldTouchTakesAFingerReachingNoSurfaceForNoneSeenNotForALift) {
+  const FingerOnTheMug scene;
+  const RgbdFrame touched = IdealFrame(scene.Objects());
+  const Eigen::Vector3f toward_camera = -scene.target_camera.normalized();
+  const auto hand_off_by = [&](float distance_m) {
+    return IdealFrame({scene.mug_object, HandTouching(scene.hand, scene.target_camera + distance_m * toward_camera)});
+  };
+  const RgbdFrame reaching_none = hand_off_by(0.05F);  // the fingertip 5 cm in front of the mug
+  const RgbdFrame lifted = hand_off_by(0.012F);        // 12 mm off: past leave_gap_m, within search_radius_m
+  const TouchParams params;
+  const auto detector = MakeTouchDetector(TouchKind::kDefault, params, ThesisTouchParams{});
+  const auto update = [&](const RgbdFrame& frame) {
+    TouchInput input = scene.Input(frame);
+    input.object_color = Rgb8{25, 40, 110};
+    return detector->Update(input);
+  };
+  const auto touch_down = [&] {
+    detector->Reset();
+    TouchResult result;
+    for (int i = 0; i < params.min_down_frames; ++i) result = update(touched);
+    ASSERT_TRUE(result.touching);
+  };
+
+  touch_down();
+  for (int i = 1; i <= params.max_missing_frames; ++i) {
+    const TouchResult result = update(reaching_none);
+    // (The nearest surface is searched no farther: the gap reads as search_radius_m less the
+    // finger's radius. The contact reported is the held touch's.)
+    ASSERT_TRUE(result.finger_found) << "the case: a finger seen";
+    // (The finger's radius is still finger_radius_m: fewer than 10 frames measured it.)
+    ASSERT_GE(result.gap_m, params.search_radius_m - params.finger_radius_m - 1e-4F) << "the case: reaching no surface";
+    EXPECT_TRUE(result.touching) << i << " frames reaching no surface";  // min_up_frames would have ended it
+  }
+  EXPECT_TRUE(update(touched).touching) << "the touch goes on";
+  for (int i = 1; i <= params.max_missing_frames + 1; ++i) {
+    EXPECT_EQ(update(reaching_none).touching, i <= params.max_missing_frames) << i << " frames reaching no surface";
+  }
+
+  touch_down();
+  for (int i = 1; i <= params.min_up_frames; ++i) {
+    const TouchResult result = update(lifted);
+    ASSERT_GT(result.gap_m, params.leave_gap_m) << "the case: lifted past the leave gap";
+    ASSERT_LT(result.gap_m, params.search_radius_m - params.finger_radius_m - 0.002F) << "and the surface within reach";
+    EXPECT_EQ(result.touching, i < params.min_up_frames) << i << " frames lifted";
+  }
+}
+
 // In the touch study's 5 s holds (16 participants, 3 touches of each zone, seed 1) participant
 // 11's fingertip showed only 9-22 pixels past the hand that covered the rest of the finger;
 // in the frames it showed fewer than min_finger_px the hand was taken for the finger, 7 cm
