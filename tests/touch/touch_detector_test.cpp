@@ -359,20 +359,19 @@ TEST(TouchDetectorTest, AHeldTouchTakesAFingerReachingNoSurfaceForNoneSeenNotFor
     input.object_color = Rgb8{25, 40, 110};
     return detector->Update(input);
   };
-  const auto touch_down = [&] {
+  const auto touch_down = [&] {  // whether min_down_frames of contact started a touch
     detector->Reset();
     TouchResult result;
     for (int i = 0; i < params.min_down_frames; ++i) result = update(touched);
-    ASSERT_TRUE(result.touching);
+    return result.touching;
   };
 
-  touch_down();
+  ASSERT_TRUE(touch_down());
   for (int i = 1; i <= params.max_missing_frames; ++i) {
     const TouchResult result = update(reaching_none);
     // (The nearest surface is searched no farther: the gap reads as search_radius_m less the
-    // finger's radius. The contact reported is the held touch's.)
+    // finger's radius, still finger_radius_m after fewer than 10 frames.)
     ASSERT_TRUE(result.finger_found) << "the case: a finger seen";
-    // (The finger's radius is still finger_radius_m: fewer than 10 frames measured it.)
     ASSERT_GE(result.gap_m, params.search_radius_m - params.finger_radius_m - 1e-4F) << "the case: reaching no surface";
     EXPECT_TRUE(result.touching) << i << " frames reaching no surface";  // min_up_frames would have ended it
   }
@@ -381,7 +380,7 @@ TEST(TouchDetectorTest, AHeldTouchTakesAFingerReachingNoSurfaceForNoneSeenNotFor
     EXPECT_EQ(update(reaching_none).touching, i <= params.max_missing_frames) << i << " frames reaching no surface";
   }
 
-  touch_down();
+  ASSERT_TRUE(touch_down());
   for (int i = 1; i <= params.min_up_frames; ++i) {
     const TouchResult result = update(lifted);
     ASSERT_GT(result.gap_m, params.leave_gap_m) << "the case: lifted past the leave gap";

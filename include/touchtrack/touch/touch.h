@@ -219,7 +219,9 @@ struct TouchResult {
   bool touching = false;        // after hysteresis / minimum duration: what events use
   Eigen::Vector2f fingertip_px = Eigen::Vector2f::Zero();
   Eigen::Vector3f fingertip_camera_m = Eigen::Vector3f::Zero();  // the fitted fingertip sphere's centre (thesis: the tip point)
-  std::optional<Eigen::Vector3f> contact_model_m;  // contact on the model surface, model frame (when finger_found)
+  std::optional<Eigen::Vector3f> contact_model_m;  // contact on the model surface, model frame: with a finger whose tip
+                                                   //   is within search_radius_m of it (while a touch is held or
+                                                   //   pending, the smoothed contact of the touch)
   int zone_id = kNoZone;        // the zone of contact_model_m
   float gap_m = 0.0F;           // fingertip (sphere surface) to the model surface
   int n_finger_px = 0;          // pixels of the finger region
