@@ -150,7 +150,8 @@ def main() -> int:
         n_zones = json.loads((scene / "touch_gt.json").read_text())["n_zones"]
         partial = out.with_name(out.name + ".part")  # renamed when complete: --reuse never takes a cut-off run
         run("track", "--model", str(model), "--zones", str(REPO / "data" / "zones" / f"mug_{n_zones}.json"),
-            "--color", MUG_COLOR, "--touch", touch, "--tracker", pose, *scene_input(scene), "--out", str(partial))
+            "--color", MUG_COLOR, "--touch", touch, "--tracker", pose, *scene_input(scene), "--out", str(partial),
+            "--overwrite")  # a .part an interrupted run left
         partial.replace(out)
 
     # Every track run first, --jobs at a time (each also simulates or decodes ahead on a thread of its own).

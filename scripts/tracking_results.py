@@ -148,7 +148,7 @@ def main() -> int:
                 raise SystemExit(f"tracking_results: --reuse: {report} is missing; run {tracker} too (--trackers)")
             return json.loads(report.read_text())
         run("track", "--model", obj, "--input", str(scene), "--tracker", tracker, "--tum", str(tum),
-            "--out", str(args.work / f"{obj}-{scene.name}-{tracker}.jsonl"))
+            "--out", str(args.work / f"{obj}-{scene.name}-{tracker}.jsonl"), "--overwrite")  # without --reuse: run again
         eval_args = ["eval", "--estimate", str(tum), "--truth", str(scene / "mocap_groundtruth.txt"),
                      "--align", str(args.work / obj / "calibration_pairs.tsv"), "--model", obj, "--json", str(report)]
         if scene.name == "000001":

@@ -68,6 +68,7 @@ struct Options {
   std::vector<std::string> sim_settings;   // sim:// scenario settings
   std::optional<int> sim_scene;            // sim:// scene id (1, 2, …)
   bool sim_unpaced = false;                // sim:// read as a recorded sequence
+  bool overwrite = false;                  // replace existing --out, --events, --tum, --bop-csv files
 };
 
 #ifndef TOUCHTRACK_WEB_DIR
@@ -79,6 +80,66 @@ std::filesystem::path PerObjectPath(const std::filesystem::path& path, const std
   if (n_objects == 1) return path;
   return path.parent_path() / (path.stem().string() + "." + name + path.extension().string());
 }
+
+// A track's outputs may be the only record of a live session: each must be a new file (unless
+// --overwrite), and no two name the same one. Checked before the first frame is read.
+void CheckOutputs(const Options& o, const std::vector<ModelArgument>& models) {
+  std::vector<std::pair<std::string, std::filesystem::path>> outputs;
+  if (!o.out.empty()) outputs.emplace_back("--out", o.out);
+  if (!o.events.empty() && o.events != "-") outputs.emplace_back("--events", o.events);
+  if (!o.tum.empty()) {
+    for (const ModelArgument& model : models) outputs.emplace_back("--tum", PerObjectPath(o.tum, model.name, models.size()));
+  }
+  if (!o.bop_csv.empty()) outputs.emplace_back("--bop-csv", o.bop_csv);
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [flag, path] = outputs[i];
+    for (std::size_t j = 0; j < i; ++j) {
+      if (std::filesystem::absolute(outputs[j].second).lexically_normal() == std::filesystem::absolute(path).lexically_normal()) {
+        throw FileError(path, std::string("is given to both ") + outputs[j].first + " and " + flag + "; expected a file for each");
+      }
+    }
+    std::error_code error;
+    if (!o.overwrite && std::filesystem::exists(path, error)) {
+      throw FileError(path, std::string("(") + flag + ") exists; expected a new file (nothing is overwritten; --overwrite replaces it)");
+    }
+  }
+}
+
+// The --out JSON lines (standard output without it), flushed line by line. The file is created
+// up front (an unwritable path fails before any work) and removed again if the run stops before
+// its first line: a bad argument found late leaves no empty file to block the next run.
+class JsonLinesOut {
+ public:
+  explicit JsonLinesOut(std::string path) : path_(std::move(path)) {
+    if (path_.empty()) return;
+    file_.open(path_, std::ios::binary | std::ios::trunc);
+    if (!file_) throw FileError(path_, "cannot be written");
+  }
+  JsonLinesOut(const JsonLinesOut&) = delete;
+  JsonLinesOut& operator=(const JsonLinesOut&) = delete;
+  ~JsonLinesOut() {
+    if (!file_.is_open() || wrote_) return;
+    file_.close();
+    std::error_code error;
+    std::filesystem::remove(path_, error);
+  }
+
+  void Write(const std::string& line) {
+    if (!file_.is_open()) {
+      std::fputs(line.c_str(), stdout);
+      return;
+    }
+    file_ << line;
+    file_.flush();
+    if (!file_) throw FileError(path_, "could not be written (disk full?)");
+    wrote_ = true;
+  }
+
+ private:
+  std::string path_;
+  std::ofstream file_;
+  bool wrote_ = false;
+};
 
 // A model-frame point as [x, y, z] mm, and the same point in the output space.
 nlohmann::json ModelMm(const Eigen::Vector3f& p_model_m) {
@@ -235,19 +296,14 @@ void Run(const Options& o) {
   } else {
     reader = OpenSequence(o.input);
   }
-  std::ofstream json_file;
-  if (!o.out.empty()) {
-    json_file.open(o.out, std::ios::binary | std::ios::trunc);
-    if (!json_file) throw FileError(o.out, "cannot be written");
-  }
   std::vector<ModelArgument> models;
+  for (const std::string& name : o.models) models.push_back(LoadModelArgument(name));
+  CheckOutputs(o, models);
+  JsonLinesOut json_out(o.out);
   std::vector<PreparedModel> prepared;
   prepared.reserve(o.models.size());  // the pipeline points into it
   std::vector<PipelineObject> objects;
-  for (const std::string& name : o.models) {
-    models.push_back(LoadModelArgument(name));
-    prepared.push_back(PrepareModel(models.back(), prepare, o.cache));
-  }
+  for (const ModelArgument& model : models) prepared.push_back(PrepareModel(model, prepare, o.cache));
   std::vector<ZoneSet> zones(models.size());
   for (std::size_t i = 0; i < o.zones.size(); ++i) zones[i] = LoadZones(o.zones[i], models[i].mesh);
   for (std::size_t i = 0; i < models.size(); ++i) {
@@ -271,15 +327,6 @@ void Run(const Options& o) {
     const std::vector<NamedGesture> gestures = NameGestures(result, object_zones, actions, last_camera_T_model);
     if (event_log) event_log->Write(result.frame_index, result.timestamp_s, gestures);
     if (osc) osc->Send(result, intrinsics, gestures);
-  };
-  const auto write_line = [&](const std::string& line) {
-    if (json_file.is_open()) {
-      json_file << line;
-      json_file.flush();
-      if (!json_file) throw FileError(o.out, "could not be written (disk full?)");
-    } else {
-      std::fputs(line.c_str(), stdout);
-    }
   };
 
   std::optional<LiveViewer> viewer;
@@ -334,7 +381,7 @@ void Run(const Options& o) {
   for (std::size_t position = 0; position < n_frames && !stop.requested(); ++position) {
     const std::optional<RgbdFrame> next = prefetched ? prefetched->Next() : live->Next();
     if (prefetched) {
-      for (const SkippedFrame& skipped : prefetched->TakeSkipped()) write_line(SkippedFrameJsonLine(skipped) + "\n");
+      for (const SkippedFrame& skipped : prefetched->TakeSkipped()) json_out.Write(SkippedFrameJsonLine(skipped) + "\n");
     }
     if (!next) break;
     const RgbdFrame& frame = *next;
@@ -357,7 +404,7 @@ void Run(const Options& o) {
     for (const ObjectTrack& object : result.objects) {
       if (object.track.valid) last_camera_T_model[static_cast<std::size_t>(object.id - 1)] = object.track.camera_T_model;
     }
-    write_line(FrameResultJson(result, zones, last_camera_T_model, space).dump() + "\n");
+    json_out.Write(FrameResultJson(result, zones, last_camera_T_model, space).dump() + "\n");
     emit(result, frame.intrinsics);
     if (viewer) {
       viewer->Publish(frame, &result, object_zones, result.has_ground_plane ? std::optional<Plane>(result.ground_camera) : params.ground_camera,
@@ -401,7 +448,7 @@ void Run(const Options& o) {
       const auto index = static_cast<std::size_t>(object.id - 1);
       AppendTouchEvents(object, zones[index], last_camera_T_model[index], space, events);
     }
-    write_line(nlohmann::json{{"end_of_sequence", true}, {"timestamp_s", last_timestamp_s}, {"events", std::move(events)}}
+    json_out.Write(nlohmann::json{{"end_of_sequence", true}, {"timestamp_s", last_timestamp_s}, {"events", std::move(events)}}
                    .dump() + "\n");
     FrameResult end;
     end.frame_index = last_frame_index;
@@ -454,6 +501,9 @@ void AddTrackCommand(CLI::App& app) {
   track->add_option("--out", o->out, "write the JSON lines to this file (default: standard output)");
   track->add_option("--tum", o->tum, "write each object's trajectory (TUM: camera_T_model, metres; per object with several)");
   track->add_option("--bop-csv", o->bop_csv, "write every frame's poses in the BOP results format (score = quality)");
+  track->add_flag("--overwrite", o->overwrite,
+                  "replace the --out, --events, --tum and --bop-csv files if they exist (without it an existing one is an "
+                  "error: a live session's output is never lost)");
   track->add_option("--space", o->space, "output space of the JSON poses: thesis or opencv")->default_str("thesis");
   track->add_option("--tracker", o->tracker, "default (ours), thesis (the thesis' crop and point-to-point ICP) or truth (the sequence's ground-truth pose in every frame: touch and gestures measured apart from tracking)")
       ->default_str("default");

@@ -88,6 +88,7 @@ TEST_F(TrackCliTest, SeveralModelsEachGetAnIdAndStartFromTheTruth) {
                              " --no-cache --out " + Quoted(dir_ / "t.jsonl") + " --tum " + Quoted(dir_ / "poses.txt"));
   EXPECT_EQ(run.exit_code, 2) << run.err;  // the duck has no ground truth in this scene
   EXPECT_NE(run.err.find("has no ground truth of obj_id 2"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(dir_ / "t.jsonl")) << "a run stopped before its first frame leaves no empty --out";
 
   const CommandRun tracked = Run("track --model mug --model duck --input " + Quoted(scene) + " --no-cache --out " +
                                  Quoted(dir_ / "t.jsonl") + " --tum " + Quoted(dir_ / "poses.txt"));
@@ -103,6 +104,29 @@ TEST_F(TrackCliTest, SeveralModelsEachGetAnIdAndStartFromTheTruth) {
   EXPECT_FALSE(last[1].at("valid").get<bool>());
   EXPECT_TRUE(fs::exists(dir_ / "poses.mug.txt"));
   EXPECT_TRUE(fs::exists(dir_ / "poses.duck.txt"));
+}
+
+TEST_F(TrackCliTest, AnExistingOutputIsNeverOverwrittenWithoutOverwrite) {
+  const fs::path scene = SimulateMug(2);
+  const std::string track = "track --model mug --no-cache --input " + Quoted(scene);
+  const std::string kept = "{\"a session\": \"recorded live\"}\n";
+  for (const std::string flag : {"--out", "--events", "--tum", "--bop-csv"}) {
+    const fs::path file = dir_ / (flag.substr(2) + ".out");
+    { std::ofstream(file) << kept; }
+    const CommandRun refused = Run(track + " " + flag + " " + Quoted(file));
+    EXPECT_EQ(refused.exit_code, 2) << flag << "\n" << refused.err;
+    EXPECT_EQ(refused.err, "touchtrack: " + file.string() + ": (" + flag +
+                               ") exists; expected a new file (nothing is overwritten; --overwrite replaces it)\n");
+    EXPECT_EQ(testing::ReadFile(file), kept) << flag;
+
+    const CommandRun replaced = Run(track + " " + flag + " " + Quoted(file) + " --overwrite");
+    ASSERT_EQ(replaced.exit_code, 0) << flag << "\n" << replaced.err;
+    EXPECT_NE(testing::ReadFile(file), kept) << flag;
+  }
+  const CommandRun same = Run(track + " --out " + Quoted(dir_ / "t.jsonl") + " --events " + Quoted(dir_ / "run" / ".." / "t.jsonl"));
+  EXPECT_EQ(same.exit_code, 2) << same.err;
+  EXPECT_NE(same.err.find("is given to both --out and --events; expected a file for each"), std::string::npos) << same.err;
+  EXPECT_FALSE(fs::exists(dir_ / "t.jsonl"));
 }
 
 TEST_F(TrackCliTest, TheTruthTrackerReportsEachFramesGroundTruthPose) {
