@@ -40,14 +40,15 @@ std::vector<TimedPose> ReadTumMm(const std::filesystem::path& file) {
 }
 
 // A BOP scene's ground truth of obj_id (0: the first object of the first frame with any).
+// Its images are not needed (a scene of `simulate --truth-only` is scored too).
 std::vector<TimedPose> ReadBopTruthMm(const std::filesystem::path& folder, int& obj_id) {
-  const std::unique_ptr<SequenceReader> reader = OpenSequence(folder);
+  const SequenceGroundTruth truths = ReadBopGroundTruth(folder);
   std::vector<TimedPose> poses;
-  for (std::size_t i = 0; i < reader->size(); ++i) {
-    for (const GroundTruthPose& truth : reader->ObjectGroundTruth(i)) {
+  for (std::size_t i = 0; i < truths.objects.size(); ++i) {
+    for (const GroundTruthPose& truth : truths.objects[i]) {
       if (obj_id == 0) obj_id = truth.obj_id;
       if (truth.obj_id != obj_id) continue;
-      poses.push_back({reader->TimestampS(i), ToMillimetres(truth.camera_T_model)});
+      poses.push_back({truths.timestamps_s[i], ToMillimetres(truth.camera_T_model)});
       break;
     }
   }
@@ -136,7 +137,8 @@ void AddEvalCommand(CLI::App& app) {
   eval->add_option("--estimate", o->estimate, "TUM trajectory of camera_T_model (camera frame, metres), as track --tum writes")
       ->required();
   eval->add_option("--truth", o->truth,
-                   "a BOP scene folder (scene_gt.json, camera frame) or a TUM trajectory (e.g. a motion capture's)")
+                   "a BOP scene folder (scene_gt.json, camera frame; its images are not needed: a scene of simulate "
+                   "--truth-only too) or a TUM trajectory (e.g. a motion capture's)")
       ->required();
   eval->add_option("--align", o->align,
                    "point pairs 'camera_xyz_mm truth_xyz_mm' (camera in the thesis' space): compare in the truth's frame");

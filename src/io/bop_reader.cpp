@@ -157,7 +157,9 @@ void WarnOfGaps(const std::filesystem::path& file, const std::vector<std::int64_
 
 class BopSceneReader final : public SequenceReader {
  public:
-  explicit BopSceneReader(const std::filesystem::path& folder) {
+  // images_required false: the JSON files only (ground truth and timestamps; ReadFrame is not
+  // for such a reader).
+  BopSceneReader(const std::filesystem::path& folder, bool images_required) {
     info_.path = folder;
     info_.format = SequenceFormat::kBop;
     const std::filesystem::path camera_file = folder / "scene_camera.json";
@@ -166,6 +168,11 @@ class BopSceneReader final : public SequenceReader {
     info_.frame_ids.reserve(frames_.size());
     for (const BopFrameEntry& entry : frames_) info_.frame_ids.push_back(entry.im_id);
     WarnOfGaps(camera_file, info_.frame_ids);
+    if (!images_required) {
+      ReadGroundTruth(folder / "scene_gt.json");
+      ReadTimestamps(folder / "frames.json");
+      return;
+    }
 
     // Every listed depth image exists; the first one's header gives the size. A scene of
     // ground truth only (`touchtrack simulate --truth-only`) has none: say that, not which one.
@@ -388,7 +395,17 @@ class BopSceneReader final : public SequenceReader {
 }  // namespace
 
 std::unique_ptr<SequenceReader> OpenBopScene(const std::filesystem::path& scene_folder) {
-  return std::make_unique<BopSceneReader>(scene_folder);
+  return std::make_unique<BopSceneReader>(scene_folder, true);
+}
+
+SequenceGroundTruth ReadBopSceneGroundTruth(const std::filesystem::path& scene_folder) {
+  const BopSceneReader reader(scene_folder, false);
+  SequenceGroundTruth truth;
+  for (std::size_t i = 0; i < reader.size(); ++i) {
+    truth.timestamps_s.push_back(reader.TimestampS(i));
+    truth.objects.push_back(reader.ObjectGroundTruth(i));
+  }
+  return truth;
 }
 
 }  // namespace touchtrack::sequence_detail

@@ -86,6 +86,21 @@ std::vector<std::filesystem::path> BopScenesUnderRoot(const std::filesystem::pat
   return scenes;
 }
 
+// The BOP scene `folder` is, or the one scene of the dataset it is the root of; nullopt if
+// neither. Throws for a dataset of several scenes.
+std::optional<std::filesystem::path> BopSceneIn(const std::filesystem::path& folder) {
+  if (IsBopScene(folder)) return folder;
+  const std::vector<std::filesystem::path> scenes = BopScenesUnderRoot(folder);
+  if (scenes.size() == 1) return folder / scenes.front();
+  if (scenes.size() > 1) {
+    std::string listed;
+    for (const auto& scene : scenes) listed += (listed.empty() ? "" : ", ") + scene.generic_string();
+    throw FileError(folder, "BOP dataset with " + std::to_string(scenes.size()) + " scenes (" + listed +
+                                "); expected one: open a scene folder itself");
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 FrameReadError::FrameReadError(const std::filesystem::path& file, const std::string& reason)
@@ -161,15 +176,17 @@ std::unique_ptr<SequenceReader> OpenSequence(const std::filesystem::path& folder
   }
   if (IsBopScene(folder)) return sequence_detail::OpenBopScene(folder);
   if (IsTumFolder(folder)) return sequence_detail::OpenTumFolder(folder);
-  const std::vector<std::filesystem::path> scenes = BopScenesUnderRoot(folder);
-  if (scenes.size() == 1) return sequence_detail::OpenBopScene(folder / scenes.front());
-  if (scenes.size() > 1) {
-    std::string listed;
-    for (const auto& scene : scenes) listed += (listed.empty() ? "" : ", ") + scene.generic_string();
-    throw FileError(folder, "BOP dataset with " + std::to_string(scenes.size()) + " scenes (" + listed +
-                                "); expected one: open a scene folder itself");
-  }
+  if (const std::optional<std::filesystem::path> scene = BopSceneIn(folder)) return sequence_detail::OpenBopScene(*scene);
   throw FileError(folder, kNotASequence);
+}
+
+SequenceGroundTruth ReadBopGroundTruth(const std::filesystem::path& folder) {
+  std::error_code error;
+  if (!std::filesystem::is_directory(folder, error)) throw FileError(folder, "no such folder; expected a BOP scene");
+  if (const std::optional<std::filesystem::path> scene = BopSceneIn(folder)) {
+    return sequence_detail::ReadBopSceneGroundTruth(*scene);
+  }
+  throw FileError(folder, "not a BOP scene; expected a scene folder (scene_camera.json, scene_gt.json) or a dataset of one");
 }
 
 }  // namespace touchtrack

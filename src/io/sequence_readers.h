@@ -14,6 +14,9 @@ namespace touchtrack::sequence_detail {
 // A BOP scene folder (scene_camera.json, depth/, optional rgb/, scene_gt.json, frames.json).
 [[nodiscard]] std::unique_ptr<SequenceReader> OpenBopScene(const std::filesystem::path& scene_folder);
 
+// Its JSON files only, images neither read nor required.
+[[nodiscard]] SequenceGroundTruth ReadBopSceneGroundTruth(const std::filesystem::path& scene_folder);
+
 // A TUM RGB-D folder (rgb.txt, depth.txt, optional groundtruth.txt and camera.json).
 [[nodiscard]] std::unique_ptr<SequenceReader> OpenTumFolder(const std::filesystem::path& folder);
 

@@ -72,6 +72,36 @@ TEST_F(EvalCliTest, AKnownOffsetIsReportedInTheCameraFrame) {
   EXPECT_NE(Read(out).find("accuracy Eq. 4.1"), std::string::npos);
 }
 
+TEST_F(EvalCliTest, AScenesGroundTruthAloneScoresAsTheSceneDoes) {
+  // The same study as ground truth only (no images): what a streamed study is scored against.
+  const fs::path out = dir_ / "out.txt";
+  ASSERT_EQ(RunCommand("simulate track-study -o '" + (dir_ / "truth").string() +
+                           "' --truth-only --object mug --ideal --set sim.track_study.laps=0.02"
+                           " --set sim.track_study.n_orientations=1 --set sim.track_study.n_directions=1",
+                       out),
+            0)
+      << Read(out);
+  ASSERT_FALSE(fs::exists(dir_ / "truth" / "test" / "000001" / "depth"));
+  for (const std::string name : {"data", "truth"}) {
+    ASSERT_EQ(RunCommand("eval --estimate '" + (dir_ / "estimate.txt").string() + "' --truth '" +
+                             (dir_ / name / "test" / "000001").string() + "' --json '" + (dir_ / (name + ".json")).string() + "'",
+                         out),
+              0)
+        << Read(out);
+  }
+  const nlohmann::json scene = nlohmann::json::parse(Read(dir_ / "data.json"));
+  EXPECT_EQ(nlohmann::json::parse(Read(dir_ / "truth.json")), scene);
+  EXPECT_NEAR(scene["position"]["x"]["mean_abs"].get<double>(), 5.0, 0.01);
+  EXPECT_GT(scene["n_matched"].get<int>(), 5);
+
+  EXPECT_EQ(RunCommand("eval --estimate '" + (dir_ / "estimate.txt").string() + "' --truth '" + (dir_ / "truth").string() +
+                           "/test'",
+                       out),
+            2);
+  EXPECT_EQ(Read(out), "touchtrack: " + (dir_ / "truth" / "test").string() +
+                           ": not a BOP scene; expected a scene folder (scene_camera.json, scene_gt.json) or a dataset of one\n");
+}
+
 TEST_F(EvalCliTest, ErrorAgainstDistanceAndAngularSpeedAsJsonAndSvg) {
   const fs::path out = dir_ / "plots.txt";
   ASSERT_EQ(RunCommand("eval --estimate '" + (dir_ / "estimate.txt").string() + "' --truth '" +

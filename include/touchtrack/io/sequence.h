@@ -136,6 +136,16 @@ class SequenceReader {
 // Throws Error naming the folder and what was expected when it is neither format.
 [[nodiscard]] std::unique_ptr<SequenceReader> OpenSequence(const std::filesystem::path& folder);
 
+// A BOP scene's ground truth, its images neither read nor required (so also a scene of
+// `simulate --truth-only`): each listed frame's timestamp and object poses, in im_id order.
+// `folder` is a scene or a dataset of one scene, as for OpenSequence; bad JSON files throw
+// as there.
+struct SequenceGroundTruth {
+  std::vector<double> timestamps_s;
+  std::vector<std::vector<GroundTruthPose>> objects;  // per frame
+};
+[[nodiscard]] SequenceGroundTruth ReadBopGroundTruth(const std::filesystem::path& folder);
+
 struct BopWriterOptions {
   float depth_unit_m = 0.001F;  // stored as depth_scale = depth_unit_m × 1000 (mm per unit)
   bool write_color = true;      // rgb/NNNNNN.png when the frame has colour
