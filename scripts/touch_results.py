@@ -196,6 +196,12 @@ def main() -> int:
             print(f"{LABEL[(touch, pose)]}: accuracy {percent(overall['accuracy'])} over {overall['n_trials']} trials",
                   flush=True)
 
+    def held_on(hover) -> str:
+        """The share of the hover false touch frames in a touch held on into the contact (its touch_down early)."""
+        if hover["false_touch_frames"] == 0:
+            return "–"
+        return f"{100.0 * hover['early_touch_down_frames'] / hover['false_touch_frames']:.0f} %"
+
     # Hover false touches per participant (ours, true pose), beside how high each hovers.
     by_participant = {}
     for scene, out in zip(scenes, outs_of[("default", "truth")]):
@@ -208,7 +214,8 @@ def main() -> int:
         run("eval-touch", *[a for scene, out in pairs for a in ("--events", str(out), "--truth", str(scene))],
             "--json", str(report))
         hover = json.loads(report.read_text())["overall"]["hover"]
-        hover_rows.append(f"| {participant} | {height_mm:.1f} | {hover['frames']} | {percent(hover['share'])} |")
+        hover_rows.append(f"| {participant} | {height_mm:.1f} | {hover['frames']} | {percent(hover['share'])} | "
+                          f"{held_on(hover)} |")
 
     def condition(key, n_zones):
         for c in reports[key]["conditions"]:
@@ -281,7 +288,7 @@ def main() -> int:
         "",
         "## The other figures (all conditions together)",
         "",
-        "| | hover false touches (% of hover frames) | spurious up/down per 100 held touches | touch-down latency, "
+        "| | hover false touches (% of hover frames; held on into the touch) | spurious up/down per 100 held touches | touch-down latency, "
         "frames (median / max) | touch-downs within 2 frames (% of held) | held touches never detected | "
         "contact error, mm (median) | touch stage, ms a frame (median) |",
         "|---|---|---|---|---|---|---|---|",
@@ -291,13 +298,16 @@ def main() -> int:
         error = o["contact_error_mm"]
         median_ms = statistics.median(times_ms[key]) if times_ms[key] else float("nan")
         lines.append(
-            f"| {LABEL[key]} | {percent(o['hover']['share'])} | {o['spurious']['per_100_held']:.1f} | "
+            f"| {LABEL[key]} | {percent(o['hover']['share'])} ({held_on(o['hover'])}) | {o['spurious']['per_100_held']:.1f} | "
             f"{o['latency_frames']['median']:.0f} / {o['latency_frames']['max']:.0f} | {percent(o['on_time_share'])} | "
             f"{o['latency_missed']} | "
             + ("–" if error["n"] == 0 else f"{error['median']:.1f}") + f" | {median_ms:.2f} |")
     lines += [
         "| target (ours) | ≤ 2 % | ≤ 1 | within 2 frames | 100 % | | ≤ 8 | ≤ 1 |",
         "",
+        "A hover false touch is a frame detected touching while the finger hovers; \"held on into the touch\" is the "
+        "share of those frames whose touch lasted unbroken into the trial's contact: a touch_down that came early, "
+        "while the finger waited just above the zone it then touched, not a touch that began and ended in the hover. "
         "The contact error is the median distance between the true and the detected contact point, over the "
         "frames where both have one. The touch stage time is the "
         "pipeline's `timings_ms.touch` of every frame, on this machine, with the other runs of the script on the "
@@ -316,8 +326,8 @@ def main() -> int:
         f"within `touch.search_radius_m` ({millimetres(touch['search_radius_m'])}: the hand measured, the tip "
         f"hidden), is survived for `touch.max_missing_frames` ({touch['max_missing_frames']}).",
         "",
-        "| participant | hover height, mm | hover frames | false touches |",
-        "|---|---|---|---|",
+        "| participant | hover height, mm | hover frames | false touches | held on into the touch |",
+        "|---|---|---|---|---|",
         *hover_rows,
         "",
         "## Contingency tables (Fig. 5.4)",

@@ -68,6 +68,7 @@ nlohmann::json ConditionJson(const TouchConditionResult& r, bool with_table) {
                         {"neighbour_share_of_wrong_zone", Optional(r.NeighbourShareOfWrong())},
                         {"hover", {{"frames", r.n_hover_frames},
                                    {"false_touch_frames", r.n_hover_false_touches},
+                                   {"early_touch_down_frames", r.n_hover_early_touch_downs},
                                    {"share", Optional(r.HoverFalseTouchShare())}}},
                         {"spurious", {{"held_touches", r.n_held_touches},
                                       {"extra_touch_downs", r.n_spurious_downs},
@@ -143,6 +144,7 @@ void PrintSummary(const TouchEvaluation& evaluation) {
   row("wrong zone (%)", [](const TouchConditionResult& r) { return Percent(r.WrongZoneShare()); });
   row("  on a neighbour (% of wrong)", [](const TouchConditionResult& r) { return Percent(r.NeighbourShareOfWrong()); });
   row("hover false touches (% of frames)", [](const TouchConditionResult& r) { return Percent(r.HoverFalseTouchShare()); });
+  row("  held on into the touch (% of them)", [](const TouchConditionResult& r) { return Percent(r.HoverEarlyShareOfFalse()); });
   row("spurious up/down per 100 held", [&number](const TouchConditionResult& r) {
     return r.SpuriousPer100Held() ? number(*r.SpuriousPer100Held(), "%.1f") : std::string("-");
   });

@@ -346,8 +346,27 @@ void AddTrials(const TouchEvalScene& scene, const ZoneSet& layout, const FrameIn
   }
 }
 
+// Per trial (by trial_index): the first frame of the detected touch still held when the
+// trial's touch starts, when there is one (its touch_down came before contact). The walk back
+// stops at the first frame not detected touching, so it is no longer than the detection.
+std::unordered_map<int, std::int64_t> HeldIntoTouchFrom(const TouchEvalScene& scene, const FrameIndex& index) {
+  const auto touching = [&index](std::int64_t f) {
+    const auto it = index.find(f);
+    return it != index.end() && it->second->touching;
+  };
+  std::unordered_map<int, std::int64_t> from;
+  for (const TouchTrial& trial : scene.truth.trials) {
+    std::int64_t f = trial.touch_start_im_id;
+    if (!touching(f)) continue;
+    while (f > trial.start_im_id && touching(f - 1)) --f;
+    from[trial.trial_index] = f;
+  }
+  return from;
+}
+
 // Per frame: hover false touches and the contact error. Returns the truth frames with no detected frame.
 std::size_t AddFrames(const TouchEvalScene& scene, const FrameIndex& index, TouchConditionResult& result) {
+  const std::unordered_map<int, std::int64_t> held_into_touch_from = HeldIntoTouchFrom(scene, index);
   std::size_t n_missing = 0;
   for (const TouchTruthFrame& truth : scene.truth.frames) {
     const auto it = index.find(truth.im_id);
@@ -356,7 +375,11 @@ std::size_t AddFrames(const TouchEvalScene& scene, const FrameIndex& index, Touc
     const bool touching = detected != nullptr && detected->touching;
     if (truth.hovering) {
       ++result.n_hover_frames;
-      if (touching) ++result.n_hover_false_touches;
+      if (touching) {
+        ++result.n_hover_false_touches;
+        const auto early = held_into_touch_from.find(truth.trial_index);
+        if (early != held_into_touch_from.end() && truth.im_id >= early->second) ++result.n_hover_early_touch_downs;
+      }
     }
     if (truth.touching && touching && truth.contact_model_m && detected->contact_model_m) {
       result.contact_errors_mm.push_back(1000.0 *
@@ -377,6 +400,7 @@ void AddCounts(const TouchConditionResult& from, TouchConditionResult& into) {
   into.scene_accuracies.insert(into.scene_accuracies.end(), from.scene_accuracies.begin(), from.scene_accuracies.end());
   into.n_hover_frames += from.n_hover_frames;
   into.n_hover_false_touches += from.n_hover_false_touches;
+  into.n_hover_early_touch_downs += from.n_hover_early_touch_downs;
   into.n_held_touches += from.n_held_touches;
   into.n_spurious_downs += from.n_spurious_downs;
   into.n_latency_missed += from.n_latency_missed;
@@ -446,6 +470,10 @@ double TouchConditionResult::NeighbourShare() const { return Share(n_neighbour, 
 std::optional<double> TouchConditionResult::NeighbourShareOfWrong() const { return Share(n_neighbour, n_wrong_zone); }
 std::optional<double> TouchConditionResult::HoverFalseTouchShare() const {
   return Share(n_hover_false_touches, n_hover_frames);
+}
+
+std::optional<double> TouchConditionResult::HoverEarlyShareOfFalse() const {
+  return Share(n_hover_early_touch_downs, n_hover_false_touches);
 }
 std::optional<double> TouchConditionResult::SpuriousPer100Held() const {
   const std::optional<double> share = Share(n_spurious_downs, n_held_touches);

@@ -249,6 +249,7 @@ TEST(EvaluateTouches, EveryFigureOfAHandMadeScene) {
   // Hover: 3 frames, one detected touching.
   EXPECT_EQ(r.n_hover_frames, 3U);
   EXPECT_DOUBLE_EQ(r.HoverFalseTouchShare().value(), 1.0 / 3.0);
+  EXPECT_EQ(r.n_hover_early_touch_downs, 0U);  // the hover's touch ended before the contact
   // Spurious: trial 1's second down, trial 2's down in its touch after the hover's.
   EXPECT_EQ(r.n_held_touches, 4U);
   EXPECT_EQ(r.n_spurious_downs, 2U);
@@ -270,6 +271,39 @@ TEST(EvaluateTouches, EveryFigureOfAHandMadeScene) {
   EXPECT_EQ(contact.n, 10U);
   EXPECT_NEAR(contact.median, 5.0, 1e-3);
   EXPECT_NEAR(contact.mean, 6.0, 1e-3);
+}
+
+TEST(EvaluateTouches, AHoverTouchHeldOnIntoTheContactIsAnEarlyTouchDown) {
+  // Trial 2 hovers at 32..34 and touches from 35: detected touching 33..39 in zone 1, as one
+  // touch or, with a frame `gap` not touching, as two.
+  const TouchTruth truth = ThreeZoneTruth();
+  const fs::path folder = ScratchDir("touch_eval_early");
+  const auto evaluate = [&](std::optional<std::int64_t> gap) {
+    std::string text;
+    for (std::int64_t f = 0; f < 60; ++f) {
+      Detected d;
+      d.touching = f >= 33 && f <= 39 && f != gap;
+      if (d.touching) {
+        d.zone_id = 1;
+        d.contact_model_m = truth.trials[2].contact_model_m;
+      }
+      if (f == 33 || (gap && f == *gap + 1)) d.events = {{"touch_down", 1}};
+      if (f == 40 || f == gap) d.events = {{"touch_up", 1}};
+      text += TrackLine(f, d);
+    }
+    WriteText(folder / "events.jsonl", text);
+    return EvaluateTouches({{ReadTrackTouches(folder / "events.jsonl"), truth}}).conditions.at(0);
+  };
+  const TouchConditionResult held = evaluate(std::nullopt);
+  EXPECT_EQ(held.n_hover_false_touches, 2U);
+  EXPECT_EQ(held.n_hover_early_touch_downs, 2U);
+  EXPECT_DOUBLE_EQ(held.HoverEarlyShareOfFalse().value(), 1.0);
+  EXPECT_EQ(held.n_spurious_downs, 0U);
+
+  const TouchConditionResult broken = evaluate(34);  // the hover's touch ends in the hover
+  EXPECT_EQ(broken.n_hover_false_touches, 1U);
+  EXPECT_EQ(broken.n_hover_early_touch_downs, 0U);
+  EXPECT_DOUBLE_EQ(broken.HoverEarlyShareOfFalse().value(), 0.0);
 }
 
 TEST(EvaluateTouches, AggregatesPerConditionAndOverall) {
