@@ -23,8 +23,9 @@ simulates ahead on a second thread).
 The defaults are the thesis' full study (16 participants, 10 touches of each zone held 5 s:
 518,646 frames in 64 scenes, 372 MB of ground truth, each scene tracked 4 times). Measured on
 the 2-core machine here, streamed: --participants 16 --touches 3 --hold-s 5 (156,845 frames)
-took 34.5 minutes with --jobs 2, 6.3 ms of CPU a frame and run, so the full study takes about
-2 hours; from images it would need ~207 GB and about twice the time.
+took 34.5 minutes with --jobs 2, 6.3 ms of CPU a frame and run; the full study, which
+docs/results/touch.md reports, took about 2 hours of both cores (two track processes at 150-180
+frames a second each); from images it would need ~207 GB and about twice the time.
 --participants 1 --touches 1 --hold-s 0.5 (4 scenes, 1664 frames) takes about a minute.
 --reuse keeps what an earlier run left in --work (the study's ground truth and the complete
 track outputs) and only tracks what is missing, then scores it again.
@@ -315,12 +316,16 @@ def main() -> int:
         "",
         "Hover false touches by participant (ours, true pose): each simulated participant hovers at one "
         "height, drawn between `hover_height_min_m` and `hover_height_max_m` (5–30 mm). A finger hovering about "
-        "6 mm above the mug at 1 m is two of the Kinect's depth steps there (about 3 mm each) from the surface, "
-        "so with the sensor's noise single frames of it read as close as a touch; a touch starts only after "
+        "6 mm above the mug at 1 m is two of the Kinect's depth steps there (about 3 mm each) from the surface. "
+        "Seen face on, its gap is the surface's depth less the finger's front less twice its radius, and the "
+        "radius the fit uses (`touch.estimate_radius`: the median of the sequence's free fits) reads up to 3 mm "
+        "too large for a finger lying along the mug, whose profile the depth steps flatten: such a hover then "
+        "reads as a touch, and its touch_down comes early (the last column). Single frames of sensor noise do "
+        "not start a touch: that takes "
         f"`touch.min_down_frames` ({touch['min_down_frames']}) consecutive frames within `touch.enter_gap_m` "
         f"({millimetres(touch['enter_gap_m'])}), or within `touch.enter_max_gap_m` "
         f"({millimetres(touch['enter_max_gap_m'])}) with a mean within `touch.enter_mean_gap_m` "
-        f"({millimetres(touch['enter_mean_gap_m'])}), which that noise rarely lasts. A touch ends after "
+        f"({millimetres(touch['enter_mean_gap_m'])}). A touch ends after "
         f"`touch.min_up_frames` ({touch['min_up_frames']}) frames farther than `touch.leave_gap_m` "
         f"({millimetres(touch['leave_gap_m'])}); a frame without a finger, or with one whose tip reaches no surface "
         f"within `touch.search_radius_m` ({millimetres(touch['search_radius_m'])}: the hand measured, the tip "
