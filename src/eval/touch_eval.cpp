@@ -279,15 +279,18 @@ std::vector<Down> DownsOf(const std::vector<TouchFrameRecord>& frames) {
   return downs;
 }
 
+// Whether frame f was detected and touching.
+bool DetectedTouching(const FrameIndex& index, std::int64_t f) {
+  const auto it = index.find(f);
+  return it != index.end() && it->second->touching;
+}
+
 // The first frame of [from, to) (from <= to) detected as touching. Looked up frame by frame
 // when the range is no longer than the detection, otherwise over the detected frames: a range
 // of 10^18 frames in a ground-truth file must not stall the evaluation (fuzz/touch_truth).
 std::optional<std::int64_t> FirstTouchingFrame(const std::vector<TouchFrameRecord>& detected, const FrameIndex& index,
                                                std::int64_t from, std::int64_t to) {
-  const auto touching = [&index](std::int64_t f) {
-    const auto it = index.find(f);
-    return it != index.end() && it->second->touching;
-  };
+  const auto touching = [&index](std::int64_t f) { return DetectedTouching(index, f); };
   if (static_cast<std::uint64_t>(to) - static_cast<std::uint64_t>(from) <= detected.size()) {
     for (std::int64_t f = from; f < to; ++f) {
       if (touching(f)) return f;
@@ -350,15 +353,11 @@ void AddTrials(const TouchEvalScene& scene, const ZoneSet& layout, const FrameIn
 // trial's touch starts, when there is one (its touch_down came before contact). The walk back
 // stops at the first frame not detected touching, so it is no longer than the detection.
 std::unordered_map<int, std::int64_t> HeldIntoTouchFrom(const TouchEvalScene& scene, const FrameIndex& index) {
-  const auto touching = [&index](std::int64_t f) {
-    const auto it = index.find(f);
-    return it != index.end() && it->second->touching;
-  };
   std::unordered_map<int, std::int64_t> from;
   for (const TouchTrial& trial : scene.truth.trials) {
     std::int64_t f = trial.touch_start_im_id;
-    if (!touching(f)) continue;
-    while (f > trial.start_im_id && touching(f - 1)) --f;
+    if (!DetectedTouching(index, f)) continue;
+    while (f > trial.start_im_id && DetectedTouching(index, f - 1)) --f;
     from[trial.trial_index] = f;
   }
   return from;

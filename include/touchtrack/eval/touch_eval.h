@@ -88,8 +88,8 @@ struct TouchConditionResult {
 
   std::size_t n_hover_frames = 0;        // truth hovering
   std::size_t n_hover_false_touches = 0;  //   and detected touching
-  std::size_t n_hover_early_touch_downs = 0;  //     of which in a touch held on into the trial's contact (its
-                                             //     touch_down early, not a touch that ends in the hover)
+  std::size_t n_hover_early_touch_downs = 0;  //   of those, in a touch held on into the trial's contact (its
+                                             //   touch_down early, not a touch that ends in the hover)
   std::size_t n_held_touches = 0;        // trials with touching frames
   std::size_t n_spurious_downs = 0;      // touch_downs inside a touch range after the trial's first
   std::size_t n_latency_missed = 0;      // held touches with no detected touching frame in their range
