@@ -49,6 +49,8 @@ void DefaultTouchDetector::Reset() {
   down_contacts_model_m_.clear();
   down_gaps_m_.clear();
   radius_history_.clear();
+  touch_implied_radii_m_.clear();
+  calibrated_radii_m_.clear();
   held_fingertip_model_m_.reset();
 }
 
@@ -408,13 +410,46 @@ Eigen::Vector3f DefaultTouchDetector::FitFingertip(const Eigen::Vector3f& tip_me
   return line + best_t * axis;
 }
 
-// The radius the fit uses: the median of this sequence's measured radii once there are
-// enough of them, else finger_radius_m.
+namespace {
+
+float MedianOf(std::vector<float> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+}  // namespace
+
+// The radius the fit uses: once held touches have calibrated it, the median of the last
+// calibrations; before, the median of this sequence's measured radii once there are enough
+// of them; else finger_radius_m.
 float DefaultTouchDetector::FingerRadius() const {
-  if (!params_.estimate_radius || radius_history_.size() < 10) return params_.finger_radius_m;
-  std::vector<float> sorted = radius_history_;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-  return sorted[sorted.size() / 2];
+  if (!params_.estimate_radius) return params_.finger_radius_m;
+  if (!calibrated_radii_m_.empty()) return MedianOf(calibrated_radii_m_);
+  if (radius_history_.size() < 10) return params_.finger_radius_m;
+  return MedianOf(radius_history_);
+}
+
+// Whether r is a finger's radius rather than a failed fit's.
+bool DefaultTouchDetector::PlausibleRadius(float r) const {
+  return r >= 0.5F * params_.finger_radius_m && r <= 1.5F * params_.finger_radius_m;
+}
+
+// A held touch that has ended: the median of its frames' implied radii, but for its first and
+// last kCalibrationTrimFrames (pressing on and lifting off), calibrates the radius when that
+// leaves calibration_frames of them.
+void DefaultTouchDetector::CalibrateRadius() {
+  constexpr std::size_t kCalibrationTrimFrames = 10;
+  const std::size_t n = touch_implied_radii_m_.size();
+  if (params_.calibration_frames > 0 && n >= 2 * kCalibrationTrimFrames + static_cast<std::size_t>(params_.calibration_frames)) {
+    const auto trim = static_cast<std::ptrdiff_t>(kCalibrationTrimFrames);
+    const float r = MedianOf(std::vector<float>(touch_implied_radii_m_.begin() + trim, touch_implied_radii_m_.end() - trim));
+    if (PlausibleRadius(r)) {
+      calibrated_radii_m_.push_back(r);
+      if (calibrated_radii_m_.size() > 5) calibrated_radii_m_.erase(calibrated_radii_m_.begin());
+    }
+  }
+  touch_implied_radii_m_.clear();
 }
 
 // One measurement of the finger's radius: the sphere fit with the radius free, from the
@@ -444,7 +479,7 @@ void DefaultTouchDetector::MeasureRadius(const std::vector<Eigen::Vector3f>& tip
     c -= Eigen::Vector3f(step(0), step(1), step(2));
     r -= step(3);
   }
-  if (!(r >= 0.5F * params_.finger_radius_m && r <= 1.5F * params_.finger_radius_m)) return;
+  if (!PlausibleRadius(r)) return;
   radius_history_.push_back(r);
   if (radius_history_.size() > 90) radius_history_.erase(radius_history_.begin());
 }
@@ -513,6 +548,12 @@ void DefaultTouchDetector::MeasureFinger(TouchResult& result) {
   result.fingertip_camera_m = centre;
   result.fingertip_px = intrinsics_.Project(tip_mean);
   result.gap_m = centre_distance - radius;
+  // The radius that would make this frame's gap zero, for the calibration on held touches. A
+  // radius larger by d puts the fitted centre d farther along the line of sight (the camera
+  // sees the finger's front): the gap shrinks by d for a finger beside the surface as seen,
+  // by 2d for one in front of it. Half the gap never overshoots. (The slope measured by a
+  // second fit 1 mm larger did no better on the touch study and costs a fit a frame.)
+  frame_implied_radius_m_ = radius + 0.5F * result.gap_m;
   // The nearest surface point (camera frame here; mapped to the model frame by the caller),
   // when the surface is within the search radius.
   if (centre_distance < params_.search_radius_m) result.contact_model_m = surface_point;
@@ -553,6 +594,7 @@ bool DefaultTouchDetector::DownConfirmed() const {
 }
 
 void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult& result) {
+  const bool was_touching = touching_;
   const float limit = touching_ ? params_.leave_gap_m : params_.enter_gap_m;
   result.contact = result.finger_found && result.gap_m <= limit;
   // A frame of a touch about to start: near enough to count toward it.
@@ -595,6 +637,11 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
     touching_ = false;
   }
   result.touching = touching_;
+  if (was_touching && touching_ && result.contact && frame_implied_radius_m_) {
+    touch_implied_radii_m_.push_back(*frame_implied_radius_m_);
+  } else if (was_touching && !touching_) {
+    CalibrateRadius();
+  }
   // While a touch is under way (or about to be), the contact is the smoothed one.
   const bool down_pending = !touching_ && !down_gaps_m_.empty();
   if (!touching_ && !down_pending) {
@@ -610,6 +657,7 @@ void DefaultTouchDetector::ApplyHysteresis(const TouchInput& input, TouchResult&
 TouchResult DefaultTouchDetector::Update(const TouchInput& input) {
   const auto start = std::chrono::steady_clock::now();
   TouchResult result;
+  frame_implied_radius_m_.reset();
   if (input.frame == nullptr || input.frame->depth.empty()) {
     result.problem = "touch: the frame has no depth image";
   } else if (input.model == nullptr) {

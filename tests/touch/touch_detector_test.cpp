@@ -97,6 +97,43 @@ TEST(TouchDetectorTest, DefaultHandlesATwoColourMug) {
   EXPECT_LE(stats.HoverShare(), 0.02);
 }
 
+// The radius the free fits' median gives reads some fingers wrong by a millimetre or more
+// (the Kinect's depth steps, about 3 mm at the mug's distance, flatten a finger's profile,
+// and the median follows the geometry of the frames just seen), and a hover a few
+// millimetres up then reads as a touch. Held touches calibrate it: the finger lies on the
+// surface, so the radius to use is the one that makes their gap zero. One participant
+// hovering 6 mm over the mug before each of 12 touches (4 zones) held 2 s (past
+// calibration_frames), the same frames read with the calibration and without. Measured:
+// with it, 0 of 180 hover frames touching and the hover read 5.9 mm up; without, 29 (16 %)
+// and 5.4 mm.
+TEST(TouchDetectorTest, HeldTouchesCalibrateTheFingersRadiusSoALowHoverIsNoTouch) {
+  TouchStudyParams study = ShortStudy();
+  study.seed = 1;
+  study.condition_1_zone = false;
+  study.condition_2_zones = false;
+  study.condition_6_zones = false;
+  study.touches_per_zone = 3;
+  study.hold_s = 2.0F;
+  study.hover_s = 0.5F;
+  study.hover_height_min_m = 0.006F;
+  study.hover_height_max_m = 0.006F;
+  testing::TouchStudyRunOptions calibrated;
+  testing::TouchStudyRunOptions uncalibrated;
+  uncalibrated.params.calibration_frames = 0;
+  ASSERT_GT(calibrated.params.calibration_frames, 0) << "the default calibrates";
+  ASSERT_LT(calibrated.params.calibration_frames + 20, static_cast<int>(study.hold_s * study.rate_hz)) << "2 s calibrate";
+  const std::vector<testing::TouchStudyStats> stats = testing::RunTouchStudy(study, {calibrated, uncalibrated});
+  stats[0].Print("default, 4 zones, hovering 6 mm over the mug");
+  stats[1].Print("the same, calibration_frames=0");
+  ASSERT_GT(stats[0].n_hover_frames, 100);
+  EXPECT_GT(stats[1].HoverShare(), 0.05) << "the case: without the calibration the hover reads as a touch";
+  EXPECT_LE(stats[0].HoverShare(), 0.02);
+  EXPECT_LT(std::abs(testing::TouchStudyStats::Median(stats[0].gap_hover_m) - study.hover_height_min_m), 0.0005)
+      << "the hover's gap reads its height";
+  EXPECT_LT(std::abs(testing::TouchStudyStats::Median(stats[0].gap_touch_m)), 0.0005) << "and a touch's none";
+  EXPECT_GE(stats[0].Accuracy(4), 1.0);
+}
+
 TEST(TouchDetectorTest, ThesisModeFindsTouchesOnTheSolidMug) {
   TouchStudyParams study = ShortStudy();
   study.condition_2_zones = false;

@@ -54,6 +54,8 @@ class DefaultTouchDetector final : public TouchDetector {
   [[nodiscard]] Eigen::Vector3f FitFingertip(const Eigen::Vector3f& tip_mean, float radius) const;
   [[nodiscard]] float FingerRadius() const;
   void MeasureRadius(const std::vector<Eigen::Vector3f>& tip, const Eigen::Vector3f& centre, float radius);
+  [[nodiscard]] bool PlausibleRadius(float r) const;
+  void CalibrateRadius();
   void MeasureFinger(TouchResult& result);
   [[nodiscard]] std::optional<Eigen::Vector3f> SettledContact() const;
   [[nodiscard]] bool DownConfirmed() const;
@@ -87,6 +89,9 @@ class DefaultTouchDetector final : public TouchDetector {
   std::vector<Eigen::Vector3f> down_contacts_model_m_;  // raw contact points of the pending touch's frames (newest last)
   std::vector<float> down_gaps_m_;                      // the gaps of its frames, one per frame (newest last)
   std::vector<float> radius_history_;  // the finger's measured radii, this sequence
+  std::optional<float> frame_implied_radius_m_;  // this frame's: the radius that makes its gap zero
+  std::vector<float> touch_implied_radii_m_;     // the held touch's contact frames' implied radii
+  std::vector<float> calibrated_radii_m_;        // the last held touches' calibrations (oldest first)
   std::optional<Eigen::Vector3f> held_fingertip_model_m_;  // the fingertip of the held or pending touch's last contact
 };
 
