@@ -32,6 +32,7 @@
 #include "touchtrack/live_source.h"
 #include "touchtrack/live_viewer.h"
 #include "touchtrack/output/event_output.h"
+#include "touchtrack/output/json_lines.h"
 #include "touchtrack/model_argument.h"
 #include "touchtrack/object_options.h"
 #include "touchtrack/param_settings.h"
@@ -82,10 +83,11 @@ std::filesystem::path PerObjectPath(const std::filesystem::path& path, const std
 }
 
 // A track's outputs may be the only record of a live session: each must be a new file (unless
-// --overwrite), and no two name the same one. Checked before the first frame is read.
+// --overwrite), and no two name the same one. Checked before the input is opened (a camera can take
+// seconds to start).
 void CheckOutputs(const Options& o, const std::vector<ModelArgument>& models) {
   std::vector<std::pair<std::string, std::filesystem::path>> outputs;
-  if (!o.out.empty()) outputs.emplace_back("--out", o.out);
+  if (!o.out.empty() && o.out != "-") outputs.emplace_back("--out", o.out);
   if (!o.events.empty() && o.events != "-") outputs.emplace_back("--events", o.events);
   if (!o.tum.empty()) {
     for (const ModelArgument& model : models) outputs.emplace_back("--tum", PerObjectPath(o.tum, model.name, models.size()));
@@ -104,42 +106,6 @@ void CheckOutputs(const Options& o, const std::vector<ModelArgument>& models) {
     }
   }
 }
-
-// The --out JSON lines (standard output without it), flushed line by line. The file is created
-// up front (an unwritable path fails before any work) and removed again if the run stops before
-// its first line: a bad argument found late leaves no empty file to block the next run.
-class JsonLinesOut {
- public:
-  explicit JsonLinesOut(std::string path) : path_(std::move(path)) {
-    if (path_.empty()) return;
-    file_.open(path_, std::ios::binary | std::ios::trunc);
-    if (!file_) throw FileError(path_, "cannot be written");
-  }
-  JsonLinesOut(const JsonLinesOut&) = delete;
-  JsonLinesOut& operator=(const JsonLinesOut&) = delete;
-  ~JsonLinesOut() {
-    if (!file_.is_open() || wrote_) return;
-    file_.close();
-    std::error_code error;
-    std::filesystem::remove(path_, error);
-  }
-
-  void Write(const std::string& line) {
-    if (!file_.is_open()) {
-      std::fputs(line.c_str(), stdout);
-      return;
-    }
-    file_ << line;
-    file_.flush();
-    if (!file_) throw FileError(path_, "could not be written (disk full?)");
-    wrote_ = true;
-  }
-
- private:
-  std::string path_;
-  std::ofstream file_;
-  bool wrote_ = false;
-};
 
 // A model-frame point as [x, y, z] mm, and the same point in the output space.
 nlohmann::json ModelMm(const Eigen::Vector3f& p_model_m) {
@@ -273,6 +239,10 @@ void Run(const Options& o) {
     throw Error("--init: '" + o.init + "' is not a start; expected detect (find the objects) or truth (the sequence's ground truth)");
   }
 
+  std::vector<ModelArgument> models;
+  for (const std::string& name : o.models) models.push_back(LoadModelArgument(name));
+  CheckOutputs(o, models);
+
   // A sequence on disk or simulated (read ahead by a FramePrefetcher), or a live source (its newest frame).
   const bool simulated = IsSimulatedUri(o.input);
   if (!simulated) {
@@ -296,10 +266,7 @@ void Run(const Options& o) {
   } else {
     reader = OpenSequence(o.input);
   }
-  std::vector<ModelArgument> models;
-  for (const std::string& name : o.models) models.push_back(LoadModelArgument(name));
-  CheckOutputs(o, models);
-  JsonLinesOut json_out(o.out);
+  JsonLinesFile json_out(o.out, JsonLinesFile::IfUnwritten::kRemove);  // standard output without --out
   std::vector<PreparedModel> prepared;
   prepared.reserve(o.models.size());  // the pipeline points into it
   std::vector<PipelineObject> objects;
@@ -381,7 +348,7 @@ void Run(const Options& o) {
   for (std::size_t position = 0; position < n_frames && !stop.requested(); ++position) {
     const std::optional<RgbdFrame> next = prefetched ? prefetched->Next() : live->Next();
     if (prefetched) {
-      for (const SkippedFrame& skipped : prefetched->TakeSkipped()) json_out.Write(SkippedFrameJsonLine(skipped) + "\n");
+      for (const SkippedFrame& skipped : prefetched->TakeSkipped()) json_out.Write(SkippedFrameJsonLine(skipped));
     }
     if (!next) break;
     const RgbdFrame& frame = *next;
@@ -404,7 +371,7 @@ void Run(const Options& o) {
     for (const ObjectTrack& object : result.objects) {
       if (object.track.valid) last_camera_T_model[static_cast<std::size_t>(object.id - 1)] = object.track.camera_T_model;
     }
-    json_out.Write(FrameResultJson(result, zones, last_camera_T_model, space).dump() + "\n");
+    json_out.Write(FrameResultJson(result, zones, last_camera_T_model, space).dump());
     emit(result, frame.intrinsics);
     if (viewer) {
       viewer->Publish(frame, &result, object_zones, result.has_ground_plane ? std::optional<Plane>(result.ground_camera) : params.ground_camera,
@@ -449,7 +416,7 @@ void Run(const Options& o) {
       AppendTouchEvents(object, zones[index], last_camera_T_model[index], space, events);
     }
     json_out.Write(nlohmann::json{{"end_of_sequence", true}, {"timestamp_s", last_timestamp_s}, {"events", std::move(events)}}
-                   .dump() + "\n");
+                   .dump());
     FrameResult end;
     end.frame_index = last_frame_index;
     end.timestamp_s = last_timestamp_s;

@@ -46,12 +46,7 @@ std::vector<NamedGesture> NameGestures(const FrameResult& frame, const std::vect
 
 // ---- EventLog
 
-EventLog::EventLog(const std::filesystem::path& file, OutputFrame space)
-    : file_(file), space_(space), to_stdout_(file == "-") {
-  if (!to_stdout_) {
-    out_.open(file, std::ios::binary | std::ios::trunc);
-    if (!out_) throw FileError(file, "cannot be written");
-  }
+EventLog::EventLog(const std::filesystem::path& file, OutputFrame space) : space_(space), lines_(file) {
   ordered_json header;
   header["format"] = kEventLogFormat;
   header["version"] = kEventLogVersion;
@@ -59,7 +54,7 @@ EventLog::EventLog(const std::filesystem::path& file, OutputFrame space)
   header["length_unit"] = "mm";
   header["angle_unit"] = "deg";
   header["time_unit"] = "s";
-  WriteLine(header.dump());
+  lines_.Write(header.dump());
 }
 
 std::string EventLog::Line(std::int64_t frame_index, double timestamp_s, const NamedGesture& gesture, OutputFrame space) {
@@ -106,18 +101,7 @@ std::string EventLog::Line(std::int64_t frame_index, double timestamp_s, const N
 }
 
 void EventLog::Write(std::int64_t frame_index, double timestamp_s, const std::vector<NamedGesture>& gestures) {
-  for (const NamedGesture& g : gestures) WriteLine(Line(frame_index, timestamp_s, g, space_));
-}
-
-void EventLog::WriteLine(const std::string& line) {
-  if (to_stdout_) {
-    std::fputs((line + "\n").c_str(), stdout);
-    std::fflush(stdout);
-    return;
-  }
-  out_ << line << '\n';
-  out_.flush();
-  if (!out_) throw FileError(file_, "could not be written (disk full?)");
+  for (const NamedGesture& g : gestures) lines_.Write(Line(frame_index, timestamp_s, g, space_));
 }
 
 // ---- OscOutput

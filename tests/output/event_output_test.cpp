@@ -1,6 +1,7 @@
 // The outputs as a receiving program sees them: a real OSC server (liblo, on loopback)
 // receives one frame's TUIO 2.0 bundle, poses, gestures and actions, and every field is
 // checked; the event log's lines are parsed back.
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -13,6 +14,7 @@
 #include "test_paths.h"
 #include "touchtrack/core/error.h"
 #include "touchtrack/output/event_output.h"
+#include "touchtrack/output/json_lines.h"
 
 namespace touchtrack {
 namespace {
@@ -177,6 +179,42 @@ TEST(EventLogTest, WritesAVersionedHeaderAndOneLinePerGestureInTheOutputSpace) {
   EXPECT_NEAR(lines[2]["contact_mm"][0].get<double>(), 50.0, 1e-3);
   EXPECT_NEAR(lines[2]["contact_mm"][2].get<double>(), -960.0, 1e-3);
   EXPECT_THROW(EventLog(dir / "missing-folder" / "events.jsonl", OutputFrame::kThesis), Error);
+}
+
+// Every line is on disk as soon as it is written (a run stopped at any moment keeps them);
+// a file closed before its first line stays (the event log: an empty record is a record)
+// or, asked to, is removed (track's --out: a run that stopped on a bad argument leaves no
+// empty file to block the next); an unwritable path fails up front, naming it.
+TEST(JsonLinesFileTest, WritesEachLineAtOnceAndRemovesAnUnwrittenFileOnlyWhenAsked) {
+  const std::filesystem::path dir = testing::ScratchDir("json-lines");
+  const std::filesystem::path file = dir / "out.jsonl";
+  {
+    JsonLinesFile lines(file, JsonLinesFile::IfUnwritten::kRemove);
+    ASSERT_TRUE(std::filesystem::exists(file)) << "created up front";
+    lines.Write(R"({"frame":0})");
+    std::ifstream in(file);
+    std::string first;
+    ASSERT_TRUE(std::getline(in, first));
+    EXPECT_EQ(first, R"({"frame":0})") << "flushed as written";
+    lines.Write(R"({"frame":1})");
+  }
+  {
+    std::ifstream in(file);
+    std::vector<std::string> read;
+    for (std::string line; std::getline(in, line);) read.push_back(line);
+    EXPECT_EQ(read, (std::vector<std::string>{R"({"frame":0})", R"({"frame":1})"})) << "written: kept";
+  }
+  { const JsonLinesFile unwritten(file, JsonLinesFile::IfUnwritten::kRemove); }
+  EXPECT_FALSE(std::filesystem::exists(file)) << "closed before its first line: removed";
+  { const JsonLinesFile unwritten(file); }
+  EXPECT_TRUE(std::filesystem::exists(file)) << "kept by default";
+  EXPECT_EQ(std::filesystem::file_size(file), 0U);
+  try {
+    const JsonLinesFile bad(dir / "missing-folder" / "out.jsonl");
+    ADD_FAILURE() << "no error for an unwritable path";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("missing-folder/out.jsonl"), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace

@@ -6,7 +6,6 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,6 +16,7 @@
 #include "touchtrack/core/params.h"
 #include "touchtrack/interpret/action_map.h"
 #include "touchtrack/interpret/gestures.h"
+#include "touchtrack/output/json_lines.h"
 #include "touchtrack/pipeline/pipeline.h"
 #include "touchtrack/scene/output_space.h"
 
@@ -55,12 +55,8 @@ class EventLog {
                                         OutputFrame space);
 
  private:
-  void WriteLine(const std::string& line);
-
-  std::filesystem::path file_;
   OutputFrame space_;
-  std::ofstream out_;
-  bool to_stdout_ = false;
+  JsonLinesFile lines_;
 };
 
 struct OscParams {
