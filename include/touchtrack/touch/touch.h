@@ -73,8 +73,9 @@ struct TouchParams {
   float tip_length_m = 0.012F;          // the tip: finger points this far from the extreme along the finger
   float finger_radius_m = 0.0085F;      // the fingertip sphere's radius (typical adult index finger)
   bool estimate_radius = true;          // measure the finger's radius over the sequence (median of free fits)
-  int calibration_frames = 30;          // with estimate_radius, a held touch of this many contact frames calibrates
-                                        //   the radius: the finger lies on the surface, its gap is zero (0: off)
+  int calibration_frames = 30;          // with estimate_radius, a held touch of this many contact frames (past its
+                                        //   first and last 10) calibrates the radius: the finger lies on the
+                                        //   surface, its gap is zero (0: off)
   int sphere_iterations = 5;            // Gauss-Newton steps of the fingertip fit (the capsule's: then as many trimmed)
   bool fit_cylinder = true;             // fit the fingertip as a capsule's end (else a sphere on the tip points
                                         // alone, which sits nearer the camera for a finger pointing away from it)
@@ -122,9 +123,10 @@ struct TouchParams {
     v("estimate_radius", estimate_radius, ParamRange{},
       "measure the finger's radius over the sequence (from 10 frames on; Reset forgets it), else finger_radius_m");
     v("calibration_frames", calibration_frames, ParamRange{0, 100000},
-      "with estimate_radius, a touch held this many contact frames calibrates the radius to the one that makes its "
-      "median gap zero (the median over the last 5 such touches is used; the free fits on a Kinect's coarse depth read "
-      "a finger lying along the surface some millimetres thick, so hovers closed to a touch): 0 turns it off");
+      "with estimate_radius, a touch held this many contact frames past its first and last 10 calibrates the radius to "
+      "the one that makes its median gap zero (the median over the last 5 such touches is used; the free fits' median "
+      "follows the frames just seen and can read a finger millimetres off, so that a low hover reads as a touch): "
+      "0 turns it off");
     v("sphere_iterations", sphere_iterations, ParamRange{0, 100},
       "Gauss-Newton steps of the fingertip fit (with fit_cylinder, then as many on the points near the capsule)");
     v("fit_cylinder", fit_cylinder, ParamRange{},
